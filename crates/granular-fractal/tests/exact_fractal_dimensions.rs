@@ -12,14 +12,14 @@
 //!   jumps at the sizes of the gaps and tunnels next to it), but every test fractal in its
 //!   construction order is a hierarchical (cluster–cluster) growth, read at completed
 //!   generations ([`Gyration::generations`]);
-//! - the sandbox and the correlation function do not apply to the Menger sponge at testable
-//!   depths: see [`menger_sponge`].
+//! - the sandbox and the correlation function on the Menger sponge: depth 6 and an upper
+//!   cut-off of L/12, see [`menger_sponge_ball_methods`].
 
 use glam::{DVec2, DVec3};
 use granular_core::{PointSet, Vector};
 use granular_fractal::test_fractals::{self as tf, TestFractal};
 use granular_fractal::{
-    BoxCounting, Correlation, Estimate, Estimator, FractalError, Gyration, Sandbox,
+    BoxCounting, Correlation, Cutoff, Estimate, Estimator, FractalError, Gyration, Sandbox, Scales,
 };
 
 /// Issue 8's tolerance on the fractals.
@@ -194,13 +194,8 @@ fn cantor_dust_3d() {
     );
 }
 
-/// The sandbox and the correlation function are not applied: at depth 4 (1.6·10^5 points)
-/// they read 2.62 and 2.64, at depth 5 (3.2·10^6) 2.68 and 2.67. Their local slopes at a
-/// given radius agree between the two depths (2.66 at L/12, 2.43 at L/5), so the deficit
-/// belongs to the sponge at those radii, not to the depth: copies touch along whole faces,
-/// so balls straddle copies at every level, and the contact term takes 0.07 off the local
-/// slope at L/12, falling only as R^0.83. Reaching ±0.03 needs a factor-4 range below
-/// about L/30, above a few particle sizes: depth ≥ 6, 6.4·10^7 points (docs/validation.md).
+/// Box counting with its defaults and gyration at generations on the sponge at depth 4; the
+/// ball methods need more, see [`menger_sponge_ball_methods`].
 #[test]
 fn menger_sponge() {
     let sponge = tf::menger_sponge(4).unwrap();
@@ -212,6 +207,37 @@ fn menger_sponge() {
         FRACTAL,
     );
     gyration(&sponge, Growth::Generations(20), FRACTAL);
+}
+
+/// The sandbox and the correlation function on the sponge read low: its copies touch along
+/// whole carpet faces, so a ball near a face reaches into both copies, and this contact term
+/// takes ln(1 − X/C)/ln 3 off the local slope with X/C ~ R^(D − D_c), D − D_c = 0.83
+/// (docs/theory.md, "Ball methods: contact between copies"): it is small only well below the
+/// set size. With the defaults (4 particle sizes to L/4) the two read −0.10 and −0.09 at
+/// depth 4, −0.05 and −0.06 at depth 5 and −0.033 and −0.030 at depth 6; the setting asserted
+/// here keeps the defaults' lower cut-off and 24 radii and stops at L/12, below the size of the
+/// second-level copies, at depth 6 (6.4·10^7 points, 1.5 GB): −0.018 and −0.012 measured.
+#[test]
+fn menger_sponge_ball_methods() {
+    let sponge = tf::menger_sponge(6).unwrap();
+    let radii = Scales::new(
+        Cutoff::ParticleSizes(4.0),
+        Cutoff::SetFraction(1.0 / 12.0),
+        24,
+    )
+    .unwrap();
+    assert_within(
+        &sponge,
+        "sandbox to L/12",
+        Sandbox::default().scales(radii).estimate(&sponge),
+        FRACTAL,
+    );
+    assert_within(
+        &sponge,
+        "correlation to L/12",
+        Correlation::default().scales(radii).estimate(&sponge),
+        FRACTAL,
+    );
 }
 
 #[test]
