@@ -49,6 +49,11 @@ pub enum PairSampling {
 /// the edge of the set; their partners are any points of the set. Scales reached by fewer
 /// than 8 references are dropped.
 ///
+/// Where the set's copies touch along large contacts (the Menger sponge's carpet faces), a
+/// ball near a contact reaches into both copies and the slope reads low up to a good
+/// fraction of the set size: lower the upper cut-off (`Cutoff::SetFraction(1.0 / 12.0)`
+/// reads the sponge within 0.02 at 6.4·10⁷ points, where L/4 is 0.03 low).
+///
 /// ```
 /// use granular_fractal::{Correlation, Estimator, test_fractals};
 /// let dust = test_fractals::cantor_dust::<glam::DVec2>(7)?;

@@ -32,6 +32,11 @@ pub enum SandboxAverage {
 /// centres that reach L; radii reached by fewer than 8 centres are dropped. The scatter
 /// between 8 batches of centres gives [`Estimate::sampling_error`].
 ///
+/// Where the set's copies touch along large contacts (the Menger sponge's carpet faces), a
+/// ball near a contact reaches into both copies and the slope reads low up to a good
+/// fraction of the set size: lower the upper cut-off (`Cutoff::SetFraction(1.0 / 12.0)`
+/// reads the sponge within 0.02 at 6.4·10⁷ points, where L/4 is 0.03 low).
+///
 /// ```
 /// use granular_fractal::{Estimator, Sandbox, test_fractals};
 /// let triangle = test_fractals::sierpinski_triangle(9)?;
