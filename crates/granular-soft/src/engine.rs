@@ -1,13 +1,14 @@
 //! The soft-potential engine: contact forces on a Verlet list, integrated with a fixed step.
 
-use granular_core::{Spin, Vector, params};
+use granular_core::{Spin, params};
 use granular_scene::wall::ParryVector;
 use granular_scene::{BackwardsInTime, Boundaries, Engine, Scene};
 
 use crate::error::SoftError;
 use crate::integrator::{Integrator, State, VelocityVerlet};
-use crate::law::{ContactForce, Kinematics, PairProperties};
+use crate::law::{ContactForce, PairProperties};
 use crate::neighbour::VerletList;
+use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
 use crate::reorder;
 use crate::timestep;
 use crate::walls::{Surface, WallLists, surfaces};
@@ -179,6 +180,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             reorder: self.spatial_order,
             user_force: Vec::new(),
             user_torque: Vec::new(),
+            batch: Vec::new(),
         };
         engine.rebuild(0.0)?;
         // The initial evaluation advances no history (dt = 0).
@@ -240,6 +242,8 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     // Forces and torques in the user's order, refreshed by `sync` once renumbered.
     user_force: Vec<V>,
     user_torque: Vec<S::Omega<V>>,
+    // Scratch of the two-pass pair forces.
+    batch: Vec<Touch<V>>,
 }
 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, VelocityVerlet<V, S>> {
@@ -349,7 +353,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                     };
                     e += self
                         .law
-                        .elastic_energy(overlap, &pair, &self.list.history[p]);
+                        .elastic_energy(overlap, &pair, &self.list.history(p));
                 }
             }
         }
@@ -528,143 +532,34 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         Ok(())
     }
 
-    /// The hot loop: every pair of the Verlet list once, Newton's third law for the partner.
-    ///
-    /// `PERIODIC`: pairs may meet through a periodic image (their separation is shifted);
-    /// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too.
+    /// The hot loop: the particle–particle forces (see [`pairs`](crate::pairs)).
     #[inline(never)]
     fn pair_forces<const PERIODIC: bool, const SHEARED: bool>(
         &mut self,
         worst: &mut Worst,
         dt: f64,
     ) -> usize {
-        let has_history = core::mem::size_of::<L::History>() > 0;
-        // Every column cut to the same length: one check of a partner index against `n`
-        // then covers all the lookups of that partner.
         let n = self.x.len();
-        let x = &self.x[..n];
-        let (v, w, radius, inv_mass) = (
-            &self.v[..n],
-            &self.w[..n],
-            &self.radius[..n],
-            &self.inv_mass[..n],
-        );
-        let (force, torque) = (&mut self.force[..n], &mut self.torque[..n]);
-        let list = &mut self.list;
-        let (start, partner, image) = (&list.start, &list.partner, &list.image);
-        let (shift, vshift) = (&list.shift, &list.velocity_shift);
-        let history = &mut list.history;
-        let law = &self.law;
-        let mut contacts = 0;
-        // Overlaps are compared against the deepest so far by a product, so the division
-        // that gives the fraction is only paid when a new deepest contact appears.
-        let mut deepest = worst.fraction;
-        for i in 0..n.min(start.len().saturating_sub(1)) {
-            let (s, e) = (start[i] as usize, start[i + 1] as usize);
-            if s == e {
-                continue;
-            }
-            let (xi, vi, ri, mi) = (x[i], v[i], radius[i], inv_mass[i]);
-            let wi = S::omega::<V>(w[i]);
-            let mut fi = V::ZERO;
-            let mut ti = V::Angular::default();
-            let rows = partner[s..e]
-                .iter()
-                .zip(&image[s..e])
-                .zip(&mut history[s..e]);
-            for ((&j, &img), hist) in rows {
-                let j = j as usize;
-                if j >= n {
-                    continue;
-                }
-                let mut d = xi - x[j];
-                if PERIODIC {
-                    d -= shift[img as usize];
-                }
-                let rj = radius[j];
-                let reach = ri + rj;
-                let r2 = d.length_squared();
-                // Exactly touching counts as contact (θ(0) = 1): a collision that starts on a
-                // step then feels its dashpot from the start.
-                if r2 > reach * reach {
-                    if has_history && *hist != L::History::default() {
-                        *hist = L::History::default();
-                    }
-                    continue;
-                }
-                let sum = mi + inv_mass[j];
-                // Rare: an immovable pair (Σ 1/m = 0) or coinciding centres (r = 0).
-                if sum * r2 <= 0.0 {
-                    if r2 <= 0.0 && sum > 0.0 {
-                        contacts += 1;
-                        coinciding::<V, S, L>(
-                            law,
-                            reach,
-                            ri,
-                            rj,
-                            sum,
-                            hist,
-                            dt,
-                            &mut fi,
-                            &mut force[j],
-                        );
-                        deepest = deepest.max(reach / ri.min(rj));
-                        worst.record(reach / ri.min(rj), reach, ri.min(rj), i, j, None);
-                    }
-                    continue;
-                }
-                contacts += 1;
-                let r = r2.sqrt();
-                // One division gives both 1/r and m* = 1/Σ(1/m).
-                let inv = 1.0 / (r * sum);
-                let n_ij = d * (inv * sum);
-                let effective_mass = inv * r;
-                let overlap = reach - r;
-                // Radii are finite and positive: a plain comparison, without f64::min's NaN care.
-                let rmin = if ri < rj { ri } else { rj };
-                if overlap > deepest * rmin {
-                    deepest = overlap / rmin;
-                    worst.record(deepest, overlap, rmin, i, j, None);
-                }
-                let mut dv = vi - v[j];
-                if SHEARED {
-                    dv -= vshift[img as usize];
-                }
-                let pair = PairProperties {
-                    effective_mass,
-                    // R* = r_i r_j/(r_i + r_j); laws that do not use it let it fold away.
-                    effective_radius: ri * rj / reach,
-                };
-                let lever = if L::TANGENTIAL {
-                    wi * ri + S::omega::<V>(w[j]) * rj
-                } else {
-                    wi
-                };
-                let mut kin = kinematics::<V>(L::TANGENTIAL, n_ij, overlap, dv, lever, pair);
-                if L::ROLLING {
-                    kin.relative_spin = wi - S::omega::<V>(w[j]);
-                }
-                let resp = law.force(&kin, hist, dt);
-                let f = n_ij * resp.normal + resp.tangential;
-                fi += f;
-                force[j] -= f;
-                if L::TANGENTIAL && S::ROTATES {
-                    // τ_i = (−a_i n) × f_t, τ_j = (a_j n) × (−f_t).
-                    let nf = n_ij.cross(resp.tangential);
-                    ti -= nf * ri;
-                    torque[j] = S::store_omega::<V>(S::omega::<V>(torque[j]) - nf * rj);
-                }
-                if L::ROLLING && S::ROTATES {
-                    ti += resp.rolling_torque;
-                    torque[j] = S::store_omega::<V>(S::omega::<V>(torque[j]) - resp.rolling_torque);
-                }
-            }
-            force[i] += fi;
-            if (L::TANGENTIAL || L::ROLLING) && S::ROTATES {
-                torque[i] = S::store_omega::<V>(S::omega::<V>(torque[i]) + ti);
-            }
-        }
-        contacts
+        let columns = Columns {
+            x: &self.x,
+            v: &self.v[..n],
+            w: &self.w[..n],
+            radius: &self.radius[..n],
+            inv_mass: &self.inv_mass[..n],
+        };
+        let mut sums = Sums {
+            force: &mut self.force[..n],
+            torque: &mut self.torque[..n],
+        };
+        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED>(
+            &columns,
+            &mut sums,
+            &mut self.list,
+            &mut self.batch,
+            &self.law,
+            worst,
+            dt,
+        )
     }
 
     fn wall_forces(&mut self, t: f64, worst: &mut Worst, dt: f64) -> usize {
@@ -799,106 +694,10 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     }
 }
 
-/// Two centres at the same point: the pair is pushed apart along the fixed x axis with the
-/// normal force of full overlap (out of the hot loop: it happens at most in a first step).
-#[cold]
-#[inline(never)]
-#[allow(clippy::too_many_arguments)]
-fn coinciding<V: Vector, S: Spin, L: ContactForce<V, S>>(
-    law: &L,
-    reach: f64,
-    ri: f64,
-    rj: f64,
-    sum: f64,
-    hist: &mut L::History,
-    dt: f64,
-    fi: &mut V,
-    fj: &mut V,
-) {
-    let kin = Kinematics {
-        normal: V::unit(0),
-        overlap: reach,
-        rate: 0.0,
-        tangential_velocity: V::ZERO,
-        relative_spin: V::Angular::default(),
-        pair: PairProperties {
-            effective_mass: 1.0 / sum,
-            effective_radius: ri * rj / reach,
-        },
-    };
-    let f = V::unit(0) * law.force(&kin, hist, dt).normal;
-    *fi += f;
-    *fj -= f;
-}
-
 /// `user[order[k]] = internal[k]`: a column back into the scene's order.
 fn scatter<T: Copy>(user: &mut [T], internal: &[T], order: &[u32]) {
     for (&u, &value) in order.iter().zip(internal) {
         user[u as usize] = value;
-    }
-}
-
-/// Contact kinematics from the normal, the overlap, the relative velocity of the centres
-/// and the lever Σ a ω (whose × n is the spin part of the contact-point slip); the tangential
-/// slip is only computed for laws that use it (`tangential` is a constant of the law, so the
-/// branch folds away).
-#[inline(always)]
-fn kinematics<V: Vector>(
-    tangential: bool,
-    n: V,
-    overlap: f64,
-    dv: V,
-    lever: V::Angular,
-    pair: PairProperties,
-) -> Kinematics<V> {
-    let vn = dv.dot(n);
-    let tangential_velocity = if tangential {
-        dv - n * vn - V::spin_velocity(lever, n)
-    } else {
-        V::ZERO
-    };
-    Kinematics {
-        normal: n,
-        overlap,
-        rate: -vn,
-        tangential_velocity,
-        relative_spin: V::Angular::default(),
-        pair,
-    }
-}
-
-/// The deepest overlap of a step.
-#[derive(Debug, Clone, Copy, Default)]
-struct Worst {
-    fraction: f64,
-    overlap: f64,
-    radius: f64,
-    i: usize,
-    j: usize,
-    wall: Option<usize>,
-}
-
-impl Worst {
-    #[inline]
-    fn record(
-        &mut self,
-        fraction: f64,
-        overlap: f64,
-        radius: f64,
-        i: usize,
-        j: usize,
-        wall: Option<usize>,
-    ) {
-        if fraction > self.fraction {
-            *self = Self {
-                fraction,
-                overlap,
-                radius,
-                i,
-                j,
-                wall,
-            };
-        }
     }
 }
 

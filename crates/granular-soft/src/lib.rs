@@ -44,6 +44,7 @@ pub mod impact;
 pub mod integrator;
 pub mod law;
 mod neighbour;
+mod pairs;
 mod reorder;
 pub mod timestep;
 mod walls;

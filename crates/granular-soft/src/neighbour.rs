@@ -30,6 +30,10 @@ pub struct VerletList<V, H> {
     pub(crate) partner: Vec<u32>,
     pub(crate) image: Vec<u8>,
     pub(crate) history: Vec<H>,
+    // Whether `history[p]` holds entry p's history. An entry found apart at a force
+    // evaluation is only marked here (a branch-free store), and its stale history then
+    // stands for the default until the entry touches again or the list is rebuilt.
+    pub(crate) history_live: Vec<bool>,
     old_start: Vec<u32>,
     old_partner: Vec<u32>,
     old_history: Vec<H>,
@@ -84,6 +88,7 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             partner: Vec::new(),
             image: Vec::new(),
             history: Vec::new(),
+            history_live: Vec::new(),
             old_start: vec![0],
             old_partner: Vec::new(),
             old_history: Vec::new(),
@@ -109,6 +114,14 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
     /// How many times the list was built.
     pub(crate) fn builds(&self) -> u64 {
         self.builds
+    }
+
+    /// The history of entry `p` (the default for an entry out of contact).
+    pub(crate) fn history(&self, p: usize) -> H {
+        match self.history_live.get(p) {
+            Some(true) => self.history[p],
+            _ => H::default(),
+        }
     }
 
     /// Number of stored pairs.
@@ -307,6 +320,15 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         self.images = found.images;
         // Rows by lower index, partners sorted; carry history over by merging rows.
         self.pairs.sort_unstable_by_key(|&(key, _)| key);
+        let has_history = core::mem::size_of::<H>() > 0;
+        if has_history {
+            // Stale histories become the default they stand for before they are carried.
+            for (h, &live) in self.history.iter_mut().zip(&self.history_live) {
+                if !live {
+                    *h = H::default();
+                }
+            }
+        }
         core::mem::swap(&mut self.start, &mut self.old_start);
         core::mem::swap(&mut self.partner, &mut self.old_partner);
         core::mem::swap(&mut self.history, &mut self.old_history);
@@ -324,7 +346,10 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         for i in 0..n {
             self.start[i + 1] += self.start[i];
         }
-        let has_history = core::mem::size_of::<H>() > 0;
+        self.history_live.clear();
+        if has_history {
+            self.history_live.resize(self.partner.len(), true);
+        }
         if has_history && let Some(perm) = renumbered {
             self.history.resize(self.partner.len(), H::default());
             self.carry_renumbered(perm, swap);

@@ -1,0 +1,383 @@
+//! Particle–particle contact forces of one step, in two passes over the Verlet list.
+//!
+//! About half the entries of a dense bed's list touch, in an order no branch predictor can
+//! learn, so a single loop that tests "in contact?" per entry pays a misprediction for about
+//! every other entry and cannot overlap the long chain of one contact (√, division, the
+//! tangential update) with the next. The first pass therefore runs branch-free over the
+//! entries: it measures every separation, writes each entry into a small batch and advances
+//! the batch's end only for touching ones, and marks whether each entry's history is live
+//! (an entry apart keeps its stale history, which stands for the default: clearing it would
+//! be a branch or a 32-byte store per entry). The second pass runs the full law over the
+//! batch, with no test on contact.
+//! The batch stays small (a few kilobytes), so the partners the first pass loaded are still
+//! in cache for the second.
+
+use granular_core::{Spin, Vector};
+
+use crate::law::{ContactForce, Kinematics, PairProperties};
+use crate::neighbour::VerletList;
+
+/// Touching entries gathered before the second pass runs over them.
+pub(crate) const BATCH: usize = 256;
+
+/// A list entry the first pass found touching: its index, its two particles, whether its
+/// stored history is live (it touched at the previous evaluation too), and the separation
+/// it measured (periodic image applied).
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Touch<V> {
+    entry: u32,
+    i: u32,
+    j: u32,
+    live: bool,
+    d: V,
+    r2: f64,
+}
+
+/// The particle columns the contact forces read, all of the same length.
+#[derive(Debug)]
+pub(crate) struct Columns<'a, V: Vector, S: Spin> {
+    pub(crate) x: &'a [V],
+    pub(crate) v: &'a [V],
+    pub(crate) w: &'a [S::Omega<V>],
+    pub(crate) radius: &'a [f64],
+    pub(crate) inv_mass: &'a [f64],
+}
+
+/// The columns the contact forces add into.
+#[derive(Debug)]
+pub(crate) struct Sums<'a, V: Vector, S: Spin> {
+    pub(crate) force: &'a mut [V],
+    pub(crate) torque: &'a mut [S::Omega<V>],
+}
+
+/// Every pair of the Verlet list once, Newton's third law for the partner; returns the
+/// number of contacts.
+///
+/// `PERIODIC`: pairs may meet through a periodic image (their separation is shifted);
+/// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too.
+/// `batch` is scratch space (any length; it grows to what a batch needs).
+#[allow(clippy::too_many_arguments)]
+pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool>(
+    c: &Columns<'_, V, S>,
+    sums: &mut Sums<'_, V, S>,
+    list: &mut VerletList<V, L::History>,
+    batch: &mut Vec<Touch<V>>,
+    law: &L,
+    worst: &mut Worst,
+    dt: f64,
+) -> usize
+where
+    V: Vector,
+    S: Spin,
+    L: ContactForce<V, S>,
+{
+    let has_history = core::mem::size_of::<L::History>() > 0;
+    if batch.len() < 2 * BATCH {
+        batch.resize(2 * BATCH, Touch::default());
+    }
+    let n = c.x.len();
+    let (x, radius) = (c.x, &c.radius[..n]);
+    let (start, partner, image) = (&list.start, &list.partner, &list.image);
+    let shift = &list.shift;
+    let history = &mut list.history;
+    let live = &mut list.history_live;
+    if has_history && live.len() != partner.len() {
+        live.resize(partner.len(), false);
+    }
+    let mut contacts = 0;
+    // Overlaps are compared against the deepest so far by a product, so the division that
+    // gives the fraction is only paid when a new deepest contact appears.
+    let mut deepest = worst.fraction;
+    let mut k = 0;
+    for i in 0..n.min(start.len().saturating_sub(1)) {
+        let (s, e) = (start[i] as usize, start[i + 1] as usize);
+        if s == e {
+            continue;
+        }
+        if k + (e - s) > batch.len() {
+            contacts += touching_forces::<V, S, L, SHEARED>(
+                &batch[..k],
+                c,
+                sums,
+                history,
+                image,
+                &list.velocity_shift,
+                law,
+                worst,
+                &mut deepest,
+                dt,
+            );
+            k = 0;
+            if e - s > batch.len() {
+                batch.resize(e - s, Touch::default());
+            }
+        }
+        let (xi, ri) = (x[i], radius[i]);
+        let rows = partner[s..e].iter().zip(&image[s..e]);
+        for (entry, (&j, &img)) in (s..e).zip(rows) {
+            if j as usize >= n {
+                continue;
+            }
+            let mut d = xi - x[j as usize];
+            if PERIODIC {
+                d -= shift[img as usize];
+            }
+            let reach = ri + radius[j as usize];
+            let r2 = d.length_squared();
+            // Exactly touching counts as contact (θ(0) = 1): a collision that starts on a
+            // step then feels its dashpot from the start. Written as a negation so that a
+            // NaN separation reaches the law (and the run's finiteness check) as before.
+            let touching = !(r2 > reach * reach);
+            let was = if has_history {
+                live.get_mut(entry)
+                    .is_some_and(|flag| core::mem::replace(flag, touching))
+            } else {
+                false
+            };
+            if let Some(slot) = batch.get_mut(k) {
+                *slot = Touch {
+                    entry: entry as u32,
+                    i: i as u32,
+                    j,
+                    live: was,
+                    d,
+                    r2,
+                };
+            }
+            k += usize::from(touching);
+        }
+    }
+    contacts += touching_forces::<V, S, L, SHEARED>(
+        &batch[..k],
+        c,
+        sums,
+        history,
+        image,
+        &list.velocity_shift,
+        law,
+        worst,
+        &mut deepest,
+        dt,
+    );
+    contacts
+}
+
+/// The second pass: the law for every touching entry of `batch`, its force and torques
+/// added to both particles.
+#[allow(clippy::too_many_arguments)]
+#[inline(always)]
+fn touching_forces<V, S, L, const SHEARED: bool>(
+    batch: &[Touch<V>],
+    c: &Columns<'_, V, S>,
+    sums: &mut Sums<'_, V, S>,
+    history: &mut [L::History],
+    image: &[u8],
+    velocity_shift: &[V],
+    law: &L,
+    worst: &mut Worst,
+    deepest: &mut f64,
+    dt: f64,
+) -> usize
+where
+    V: Vector,
+    S: Spin,
+    L: ContactForce<V, S>,
+{
+    // Every column cut to the same length: one check of an index against `n` then covers
+    // all the lookups of that particle.
+    let n = c.x.len();
+    let (v, w, radius, inv_mass) = (&c.v[..n], &c.w[..n], &c.radius[..n], &c.inv_mass[..n]);
+    let (force, torque) = (&mut sums.force[..n], &mut sums.torque[..n]);
+    let mut contacts = 0;
+    for t in batch {
+        let (i, j, entry) = (t.i as usize, t.j as usize, t.entry as usize);
+        if i >= n || j >= n {
+            continue;
+        }
+        let Some(stored) = history.get_mut(entry) else {
+            continue;
+        };
+        // A contact that is new this step starts from the default history (rare, so the
+        // branch is predicted).
+        let mut h = if t.live {
+            *stored
+        } else {
+            L::History::default()
+        };
+
+        let (ri, rj) = (radius[i], radius[j]);
+        let reach = ri + rj;
+        let r2 = t.r2;
+        let sum = inv_mass[i] + inv_mass[j];
+        // Rare: an immovable pair (Σ 1/m = 0) or coinciding centres (r = 0).
+        if sum * r2 <= 0.0 {
+            if r2 <= 0.0 && sum > 0.0 {
+                contacts += 1;
+                // A row holds the pairs of its lower index: i < j.
+                if i < j {
+                    let (lower, upper) = force.split_at_mut(j);
+                    coinciding::<V, S, L>(
+                        law,
+                        reach,
+                        ri,
+                        rj,
+                        sum,
+                        &mut h,
+                        dt,
+                        &mut lower[i],
+                        &mut upper[0],
+                    );
+                    *stored = h;
+                }
+                let fraction = reach / ri.min(rj);
+                *deepest = deepest.max(fraction);
+                worst.record(fraction, reach, ri.min(rj), i, j, None);
+            }
+            continue;
+        }
+        contacts += 1;
+        let r = r2.sqrt();
+        // One division gives both 1/r and m* = 1/Σ(1/m).
+        let inv = 1.0 / (r * sum);
+        let n_ij = t.d * (inv * sum);
+        let effective_mass = inv * r;
+        let overlap = reach - r;
+        // Radii are finite and positive: a plain comparison, without f64::min's NaN care.
+        let rmin = if ri < rj { ri } else { rj };
+        if overlap > *deepest * rmin {
+            *deepest = overlap / rmin;
+            worst.record(*deepest, overlap, rmin, i, j, None);
+        }
+        let mut dv = v[i] - v[j];
+        if SHEARED && let Some(&img) = image.get(entry) {
+            dv -= velocity_shift[img as usize];
+        }
+        let pair = PairProperties {
+            effective_mass,
+            // R* = r_i r_j/(r_i + r_j); laws that do not use it let it fold away.
+            effective_radius: ri * rj / reach,
+        };
+        let wi = S::omega::<V>(w[i]);
+        let lever = if L::TANGENTIAL {
+            wi * ri + S::omega::<V>(w[j]) * rj
+        } else {
+            wi
+        };
+        let mut kin = kinematics::<V>(L::TANGENTIAL, n_ij, overlap, dv, lever, pair);
+        if L::ROLLING {
+            kin.relative_spin = wi - S::omega::<V>(w[j]);
+        }
+        let resp = law.force(&kin, &mut h, dt);
+        *stored = h;
+        let f = n_ij * resp.normal + resp.tangential;
+        force[i] += f;
+        force[j] -= f;
+        if L::TANGENTIAL && S::ROTATES {
+            // τ_i = (−a_i n) × f_t, τ_j = (a_j n) × (−f_t).
+            let nf = n_ij.cross(resp.tangential);
+            torque[i] = S::store_omega::<V>(S::omega::<V>(torque[i]) - nf * ri);
+            torque[j] = S::store_omega::<V>(S::omega::<V>(torque[j]) - nf * rj);
+        }
+        if L::ROLLING && S::ROTATES {
+            torque[i] = S::store_omega::<V>(S::omega::<V>(torque[i]) + resp.rolling_torque);
+            torque[j] = S::store_omega::<V>(S::omega::<V>(torque[j]) - resp.rolling_torque);
+        }
+    }
+    contacts
+}
+
+/// Two centres at the same point: the pair is pushed apart along the fixed x axis with the
+/// normal force of full overlap (out of the hot loop: it happens at most in a first step).
+#[cold]
+#[inline(never)]
+#[allow(clippy::too_many_arguments)]
+fn coinciding<V: Vector, S: Spin, L: ContactForce<V, S>>(
+    law: &L,
+    reach: f64,
+    ri: f64,
+    rj: f64,
+    sum: f64,
+    hist: &mut L::History,
+    dt: f64,
+    fi: &mut V,
+    fj: &mut V,
+) {
+    let kin = Kinematics {
+        normal: V::unit(0),
+        overlap: reach,
+        rate: 0.0,
+        tangential_velocity: V::ZERO,
+        relative_spin: V::Angular::default(),
+        pair: PairProperties {
+            effective_mass: 1.0 / sum,
+            effective_radius: ri * rj / reach,
+        },
+    };
+    let f = V::unit(0) * law.force(&kin, hist, dt).normal;
+    *fi += f;
+    *fj -= f;
+}
+
+/// Contact kinematics from the normal, the overlap, the relative velocity of the centres
+/// and the lever Σ a ω (whose × n is the spin part of the contact-point slip); the tangential
+/// slip is only computed for laws that use it (`tangential` is a constant of the law, so the
+/// branch folds away).
+#[inline(always)]
+pub(crate) fn kinematics<V: Vector>(
+    tangential: bool,
+    n: V,
+    overlap: f64,
+    dv: V,
+    lever: V::Angular,
+    pair: PairProperties,
+) -> Kinematics<V> {
+    let vn = dv.dot(n);
+    let tangential_velocity = if tangential {
+        dv - n * vn - V::spin_velocity(lever, n)
+    } else {
+        V::ZERO
+    };
+    Kinematics {
+        normal: n,
+        overlap,
+        rate: -vn,
+        tangential_velocity,
+        relative_spin: V::Angular::default(),
+        pair,
+    }
+}
+
+/// The deepest overlap of a step.
+#[derive(Debug, Clone, Copy, Default)]
+pub(crate) struct Worst {
+    pub(crate) fraction: f64,
+    pub(crate) overlap: f64,
+    pub(crate) radius: f64,
+    pub(crate) i: usize,
+    pub(crate) j: usize,
+    pub(crate) wall: Option<usize>,
+}
+
+impl Worst {
+    #[inline]
+    pub(crate) fn record(
+        &mut self,
+        fraction: f64,
+        overlap: f64,
+        radius: f64,
+        i: usize,
+        j: usize,
+        wall: Option<usize>,
+    ) {
+        if fraction > self.fraction {
+            *self = Self {
+                fraction,
+                overlap,
+                radius,
+                i,
+                j,
+                wall,
+            };
+        }
+    }
+}
