@@ -28,6 +28,9 @@ pub struct VerletList<V, H> {
     skin: f64,
     pub(crate) start: Vec<u32>,
     pub(crate) partner: Vec<u32>,
+    // The row (first particle) of each entry, so a pass over the entries needs no loop per
+    // row, whose exits the branch predictor cannot learn.
+    pub(crate) row: Vec<u32>,
     pub(crate) image: Vec<u8>,
     pub(crate) history: Vec<H>,
     // Whether `history[p]` holds entry p's history. An entry found apart at a force
@@ -86,6 +89,7 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             skin,
             start: vec![0],
             partner: Vec::new(),
+            row: Vec::new(),
             image: Vec::new(),
             history: Vec::new(),
             history_live: Vec::new(),
@@ -335,21 +339,22 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         self.start.clear();
         self.start.resize(n + 1, 0);
         self.partner.clear();
+        self.row.clear();
         self.image.clear();
         self.history.clear();
         for &(key, img) in &self.pairs {
             let (i, j) = ((key >> 32) as usize, (key & 0xffff_ffff) as u32);
             self.start[i + 1] += 1;
             self.partner.push(j);
+            self.row.push(i as u32);
             self.image.push(img);
         }
         for i in 0..n {
             self.start[i + 1] += self.start[i];
         }
+        // Every carried history is live; a fresh one is the default, which is live too.
         self.history_live.clear();
-        if has_history {
-            self.history_live.resize(self.partner.len(), true);
-        }
+        self.history_live.resize(self.partner.len(), true);
         if has_history && let Some(perm) = renumbered {
             self.history.resize(self.partner.len(), H::default());
             self.carry_renumbered(perm, swap);

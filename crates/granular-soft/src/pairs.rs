@@ -55,13 +55,13 @@ pub(crate) struct Sums<'a, V: Vector, S: Spin> {
 ///
 /// `PERIODIC`: pairs may meet through a periodic image (their separation is shifted);
 /// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too.
-/// `batch` is scratch space (any length; it grows to what a batch needs).
+/// `batch` is scratch space.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool>(
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
     list: &mut VerletList<V, L::History>,
-    batch: &mut Vec<Touch<V>>,
+    batch: &mut [Touch<V>; BATCH],
     law: &L,
     worst: &mut Worst,
     dt: f64,
@@ -71,101 +71,76 @@ where
     S: Spin,
     L: ContactForce<V, S>,
 {
-    let has_history = core::mem::size_of::<L::History>() > 0;
-    if batch.len() < 2 * BATCH {
-        batch.resize(2 * BATCH, Touch::default());
-    }
     let n = c.x.len();
     let (x, radius) = (c.x, &c.radius[..n]);
-    let (start, partner, image) = (&list.start, &list.partner, &list.image);
-    let shift = &list.shift;
-    let history = &mut list.history;
-    let live = &mut list.history_live;
-    if has_history && live.len() != partner.len() {
-        live.resize(partner.len(), false);
-    }
+    let entries = list.partner.len();
+    let (partner, row) = (&list.partner[..], &list.row[..entries]);
+    let (image, shift) = (&list.image[..entries], list.shift.as_slice());
+    let velocity_shift = list.velocity_shift.as_slice();
+    let history = list.history.as_mut_slice();
+    // Kept for laws without history too (a byte per entry), so that one zip covers all the
+    // entry columns; the build sizes it.
+    list.history_live.resize(entries, true);
+    let live = list.history_live.as_mut_slice();
     let mut contacts = 0;
     // Overlaps are compared against the deepest so far by a product, so the division that
     // gives the fraction is only paid when a new deepest contact appears.
     let mut deepest = worst.fraction;
-    let mut k = 0;
-    for i in 0..n.min(start.len().saturating_sub(1)) {
-        let (s, e) = (start[i] as usize, start[i + 1] as usize);
-        if s == e {
-            continue;
-        }
-        if k + (e - s) > batch.len() {
-            contacts += touching_forces::<V, S, L, SHEARED>(
-                &batch[..k],
-                c,
-                sums,
-                history,
-                image,
-                &list.velocity_shift,
-                law,
-                worst,
-                &mut deepest,
-                dt,
-            );
-            k = 0;
-            if e - s > batch.len() {
-                batch.resize(e - s, Touch::default());
-            }
-        }
-        let (xi, ri) = (x[i], radius[i]);
-        let rows = partner[s..e].iter().zip(&image[s..e]);
-        for (entry, (&j, &img)) in (s..e).zip(rows) {
-            if j as usize >= n {
+    // Blocks of BATCH entries: the touching ones of a block always fit the batch, so the
+    // first pass needs no test for a full batch.
+    for base in (0..entries).step_by(BATCH) {
+        let block = base..(base + BATCH).min(entries);
+        let columns = row[block.clone()]
+            .iter()
+            .zip(&partner[block.clone()])
+            .zip(&image[block.clone()])
+            .zip(&mut live[block.clone()]);
+        let mut k = 0;
+        for (entry, (((&i, &j), &img), live)) in block.zip(columns) {
+            if i as usize >= n || j as usize >= n {
                 continue;
             }
-            let mut d = xi - x[j as usize];
+            let mut d = x[i as usize] - x[j as usize];
             if PERIODIC {
                 d -= shift[img as usize];
             }
-            let reach = ri + radius[j as usize];
+            let reach = radius[i as usize] + radius[j as usize];
             let r2 = d.length_squared();
             // Exactly touching counts as contact (θ(0) = 1): a collision that starts on a
-            // step then feels its dashpot from the start. Written as a negation so that a
-            // NaN separation reaches the law (and the run's finiteness check) as before.
-            let touching = !(r2 > reach * reach);
-            let was = if has_history {
-                live.get_mut(entry)
-                    .is_some_and(|flag| core::mem::replace(flag, touching))
-            } else {
-                false
+            // step then feels its dashpot from the start. (A NaN separation touches nothing;
+            // the run's finiteness check reports the particle.)
+            let touching = r2 <= reach * reach;
+            // k < BATCH: the mask only spares the bounds check.
+            batch[k % BATCH] = Touch {
+                entry: entry as u32,
+                i,
+                j,
+                live: core::mem::replace(live, touching),
+                d,
+                r2,
             };
-            if let Some(slot) = batch.get_mut(k) {
-                *slot = Touch {
-                    entry: entry as u32,
-                    i: i as u32,
-                    j,
-                    live: was,
-                    d,
-                    r2,
-                };
-            }
             k += usize::from(touching);
         }
+        contacts += touching_forces::<V, S, L, SHEARED>(
+            &batch[..k],
+            c,
+            sums,
+            history,
+            image,
+            velocity_shift,
+            law,
+            worst,
+            &mut deepest,
+            dt,
+        );
     }
-    contacts += touching_forces::<V, S, L, SHEARED>(
-        &batch[..k],
-        c,
-        sums,
-        history,
-        image,
-        &list.velocity_shift,
-        law,
-        worst,
-        &mut deepest,
-        dt,
-    );
     contacts
 }
 
 /// The second pass: the law for every touching entry of `batch`, its force and torques
 /// added to both particles.
 #[allow(clippy::too_many_arguments)]
-#[inline(always)]
+#[inline(never)]
 fn touching_forces<V, S, L, const SHEARED: bool>(
     batch: &[Touch<V>],
     c: &Columns<'_, V, S>,
@@ -194,16 +169,14 @@ where
         if i >= n || j >= n {
             continue;
         }
-        let Some(stored) = history.get_mut(entry) else {
+        let Some(h) = history.get_mut(entry) else {
             continue;
         };
         // A contact that is new this step starts from the default history (rare, so the
         // branch is predicted).
-        let mut h = if t.live {
-            *stored
-        } else {
-            L::History::default()
-        };
+        if !t.live {
+            *h = L::History::default();
+        }
 
         let (ri, rj) = (radius[i], radius[j]);
         let reach = ri + rj;
@@ -222,12 +195,11 @@ where
                         ri,
                         rj,
                         sum,
-                        &mut h,
+                        h,
                         dt,
                         &mut lower[i],
                         &mut upper[0],
                     );
-                    *stored = h;
                 }
                 let fraction = reach / ri.min(rj);
                 *deepest = deepest.max(fraction);
@@ -267,8 +239,7 @@ where
         if L::ROLLING {
             kin.relative_spin = wi - S::omega::<V>(w[j]);
         }
-        let resp = law.force(&kin, &mut h, dt);
-        *stored = h;
+        let resp = law.force(&kin, h, dt);
         let f = n_ij * resp.normal + resp.tangential;
         force[i] += f;
         force[j] -= f;
