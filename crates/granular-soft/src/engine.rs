@@ -180,7 +180,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             reorder: self.spatial_order,
             user_force: Vec::new(),
             user_torque: Vec::new(),
-            batch: Box::new([Touch::default(); pairs::BATCH]),
+            batch: Vec::new(),
         };
         engine.rebuild(0.0)?;
         // The initial evaluation advances no history (dt = 0).
@@ -243,7 +243,7 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     user_force: Vec<V>,
     user_torque: Vec<S::Omega<V>>,
     // Scratch of the two-pass pair forces.
-    batch: Box<[Touch<V>; pairs::BATCH]>,
+    batch: Vec<Touch<V>>,
 }
 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, VelocityVerlet<V, S>> {

@@ -9,16 +9,19 @@
 //! (an entry apart keeps its stale history, which stands for the default: clearing it would
 //! be a branch or a 32-byte store per entry). The second pass runs the full law over the
 //! batch, with no test on contact.
-//! The batch stays small (a few kilobytes), so the partners the first pass loaded are still
-//! in cache for the second.
+//! The batch stays small enough (a block of the list, ≤ 200 kB) that the partners the first
+//! pass loaded are still in cache for the second.
 
 use granular_core::{Spin, Vector};
 
 use crate::law::{ContactForce, Kinematics, PairProperties};
 use crate::neighbour::VerletList;
 
-/// Touching entries gathered before the second pass runs over them.
-pub(crate) const BATCH: usize = 256;
+/// List entries per block: the first pass measures a block, the second runs the law over
+/// the block's touching entries. On the chute (A/B in one process, 2 000 steps), blocks of
+/// 1 024 entries ran 2 % faster than 256 and 4 096 another 2 % faster; 16 384 no faster
+/// than 4 096. A block's batch (≤ 4 096 × 48 bytes) stays in the second-level cache.
+pub(crate) const BATCH: usize = 4096;
 
 /// A list entry the first pass found touching: its index, its two particles, whether its
 /// stored history is live (it touched at the previous evaluation too), and the separation
@@ -61,7 +64,7 @@ pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool>(
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
     list: &mut VerletList<V, L::History>,
-    batch: &mut [Touch<V>; BATCH],
+    batch: &mut Vec<Touch<V>>,
     law: &L,
     worst: &mut Worst,
     dt: f64,
@@ -71,6 +74,11 @@ where
     S: Spin,
     L: ContactForce<V, S>,
 {
+    batch.resize(BATCH, Touch::default());
+    // A fixed-size batch: the index into it needs no bounds check.
+    let Some(batch) = batch.first_chunk_mut::<BATCH>() else {
+        return 0;
+    };
     let n = c.x.len();
     let (x, radius) = (c.x, &c.radius[..n]);
     let entries = list.partner.len();
