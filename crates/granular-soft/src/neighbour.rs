@@ -21,6 +21,9 @@ use crate::error::SoftError;
 /// the sliding offset at the build time).
 type Image = [i32; 3];
 
+/// Distinct images a list can index (its image column holds bytes).
+pub(crate) const IMAGES: usize = 256;
+
 /// A Verlet list in compressed rows with per-pair history `H` (zero-sized when the law has
 /// none).
 #[derive(Debug, Clone)]
@@ -97,8 +100,8 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             old_partner: Vec::new(),
             old_history: Vec::new(),
             images: vec![[0; 3]],
-            shift: vec![V::ZERO],
-            velocity_shift: vec![V::ZERO],
+            shift: vec![V::ZERO; IMAGES],
+            velocity_shift: vec![V::ZERO; IMAGES],
             reference: Vec::new(),
             cell_start: Vec::new(),
             cell_items: Vec::new(),
@@ -176,6 +179,10 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             self.shift.push(s);
             self.velocity_shift.push(w);
         }
+        // One slot per possible image index (a byte): the force pass then looks a shift up
+        // without a bounds check.
+        self.shift.resize(IMAGES, V::ZERO);
+        self.velocity_shift.resize(IMAGES, V::ZERO);
     }
 
     /// The cut-off of the cell search: the largest contact distance plus the skin.

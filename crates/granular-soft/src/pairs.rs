@@ -15,7 +15,7 @@
 use granular_core::{Spin, Vector};
 
 use crate::law::{ContactForce, Kinematics, PairProperties};
-use crate::neighbour::VerletList;
+use crate::neighbour::{IMAGES, VerletList};
 
 /// List entries per block: the first pass measures a block, the second runs the law over
 /// the block's touching entries. On the chute (A/B in one process, 2 000 steps), blocks of
@@ -83,8 +83,14 @@ where
     let (x, radius) = (c.x, &c.radius[..n]);
     let entries = list.partner.len();
     let (partner, row) = (&list.partner[..], &list.row[..entries]);
-    let (image, shift) = (&list.image[..entries], list.shift.as_slice());
-    let velocity_shift = list.velocity_shift.as_slice();
+    let image = &list.image[..entries];
+    // Shift tables indexed by a byte: no bounds check per entry.
+    let (Some(shift), Some(velocity_shift)) = (
+        list.shift.first_chunk::<IMAGES>(),
+        list.velocity_shift.first_chunk::<IMAGES>(),
+    ) else {
+        return 0;
+    };
     let history = list.history.as_mut_slice();
     // Kept for laws without history too (a byte per entry), so that one zip covers all the
     // entry columns; the build sizes it.
@@ -155,7 +161,7 @@ fn touching_forces<V, S, L, const SHEARED: bool>(
     sums: &mut Sums<'_, V, S>,
     history: &mut [L::History],
     image: &[u8],
-    velocity_shift: &[V],
+    velocity_shift: &[V; IMAGES],
     law: &L,
     worst: &mut Worst,
     deepest: &mut f64,

@@ -38,6 +38,17 @@ pub struct LinearSpringDashpot {
     damping: f64,
     damping_per_mass: f64,
     variant: LinearVariant,
+    // The least force the variant allows (−∞ tensile, 0 clipped): one comparison per
+    // contact instead of a branch on the variant.
+    floor: f64,
+}
+
+/// The least normal force a variant allows.
+fn floor(variant: LinearVariant) -> f64 {
+    match variant {
+        LinearVariant::Tensile => f64::NEG_INFINITY,
+        LinearVariant::Clipped => 0.0,
+    }
 }
 
 impl LinearSpringDashpot {
@@ -55,6 +66,7 @@ impl LinearSpringDashpot {
             damping: params::non_negative("damping γ", damping)?,
             damping_per_mass: 0.0,
             variant,
+            floor: floor(variant),
         })
     }
 
@@ -73,6 +85,7 @@ impl LinearSpringDashpot {
             damping: 0.0,
             damping_per_mass: params::non_negative("damping per mass γ_n", damping_per_mass)?,
             variant,
+            floor: floor(variant),
         })
     }
 
@@ -172,10 +185,8 @@ impl NormalLaw for LinearSpringDashpot {
     #[inline(always)]
     fn normal_force(&self, overlap: f64, rate: f64, pair: &PairProperties) -> f64 {
         let f = self.stiffness * overlap + self.damping(pair.effective_mass) * rate;
-        match self.variant {
-            LinearVariant::Tensile => f,
-            LinearVariant::Clipped => f.max(0.0),
-        }
+        // max(f, floor), written so that a NaN force stays NaN.
+        if f < self.floor { self.floor } else { f }
     }
 
     #[inline]
