@@ -463,12 +463,17 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         !self.surfaces.is_empty() && d + self.wall_lists.max_motion(&self.surfaces, t) > skin
     }
 
-    /// One step of length `dt` from the current time.
-    fn step(&mut self, dt: f64) -> Result<(), SoftError> {
+    /// One step of length `dt` from the current time, completing first the previous step
+    /// of length `pending` if its correction was deferred. On success the correction of this
+    /// step is left to the caller (the next step, or [`finish`](Self::finish)).
+    fn step(&mut self, dt: f64, pending: Option<f64>) -> Result<(), SoftError> {
         let t = self.time + dt;
         {
             let (integrator, mut state) = self.parts();
-            integrator.predict(&mut state, dt);
+            match pending {
+                Some(done) => integrator.correct_then_predict(&mut state, done, dt),
+                None => integrator.predict(&mut state, dt),
+            }
         }
         if self.needs_rebuild(t) {
             self.rebuild(t)?;
@@ -478,14 +483,18 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         core::mem::swap(&mut self.force, &mut self.prev_force);
         core::mem::swap(&mut self.torque, &mut self.prev_torque);
         let result = self.compute_forces(t, dt);
-        if result.is_ok() {
-            let (integrator, mut state) = self.parts();
-            integrator.correct(&mut state, dt);
-        }
         self.since_anchor += 1;
         self.time = self.anchor + self.since_anchor as f64 * self.dt;
         self.steps += 1;
         result
+    }
+
+    /// Applies a deferred correction (of a step of length `pending`), if any.
+    fn finish(&mut self, pending: &mut Option<f64>) {
+        if let Some(done) = pending.take() {
+            let (integrator, mut state) = self.parts();
+            integrator.correct(&mut state, done);
+        }
     }
 
     /// Contact forces and torques at time `t` into `force`, `torque`.
@@ -652,15 +661,24 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         let before = (self.steps, self.list.builds());
         let dt = self.dt;
         let mut result = Ok(());
+        // The correction of a step is deferred to the next step's prediction, which the
+        // integrator may fuse with it; `pending` holds the length of the step to correct.
+        // A failed step is not corrected (as before: its forces are not trusted).
+        let mut pending = None;
         // Whole steps, then one shorter step onto `t`; a remainder below 10⁻⁶ dt is dropped.
         while t - self.time > 1e-6 * dt {
             let h = (t - self.time).min(dt);
             let short = h < dt * (1.0 - 1e-6);
             if short {
+                self.finish(&mut pending);
                 self.integrator.rescale(dt, h);
             }
-            result = self.step(h);
+            result = self.step(h, pending.take());
+            if result.is_ok() {
+                pending = Some(h);
+            }
             if short {
+                self.finish(&mut pending);
                 self.integrator.rescale(h, dt);
                 self.set_time(t);
             }
@@ -668,6 +686,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 break;
             }
         }
+        self.finish(&mut pending);
         if result.is_ok() && self.time < t {
             self.set_time(t);
         }

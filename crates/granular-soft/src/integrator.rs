@@ -93,6 +93,16 @@ pub trait Integrator<V: Vector, S: Spin>: Clone + core::fmt::Debug + Send {
     /// Completes the step from the forces at the predicted state.
     fn correct(&mut self, state: &mut State<'_, V, S>, dt: f64);
 
+    /// Completes the step of length `done` (as [`correct`](Self::correct)) and moves to the
+    /// evaluation point of the next one, of length `next` (as [`predict`](Self::predict)).
+    /// The engine calls this between consecutive steps; the default runs the two passes one
+    /// after the other, and an integrator may fuse them into one pass over the particles
+    /// with the same arithmetic.
+    fn correct_then_predict(&mut self, state: &mut State<'_, V, S>, done: f64, next: f64) {
+        self.correct(state, done);
+        self.predict(state, next);
+    }
+
     /// The step changes from `old` to `new` (the last step of `advance_to` may be shorter).
     fn rescale(&mut self, _old: f64, _new: f64) {}
 
@@ -177,6 +187,44 @@ impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
                 let wh = angular::<V, S>(*w) + t * (ii * hdt);
                 *half = stored::<V, S>(wh);
                 *w = stored::<V, S>(wh + (t * 2.0 - t0) * (ii * hdt));
+            }
+        }
+    }
+
+    fn correct_then_predict(&mut self, s: &mut State<'_, V, S>, done: f64, next: f64) {
+        // `correct` then `predict`, particle by particle: one pass over the columns instead
+        // of two, with the same operations in the same order (bitwise the same result).
+        let (hd, hn) = (0.5 * done, 0.5 * next);
+        let columns = s
+            .positions
+            .iter_mut()
+            .zip(s.velocities.iter_mut())
+            .zip(self.half.iter_mut())
+            .zip(s.forces.iter().zip(s.previous_forces))
+            .zip(s.inv_masses);
+        for ((((x, v), half), (&f, &f0)), &im) in columns {
+            let a = f * im + gravity_on(s.gravity, im);
+            let end = *half + a * hd;
+            let vh = end + a * hn;
+            *half = vh;
+            *x += vh * next;
+            *v = vh + (a + (f - f0) * im) * hn;
+        }
+        if S::ROTATES {
+            let columns = s
+                .omegas
+                .iter_mut()
+                .zip(self.half_w.iter_mut())
+                .zip(s.torques.iter().zip(s.previous_torques))
+                .zip(s.inv_inertias);
+            for (((w, half), (&t, &t0)), &ii) in columns {
+                let ii = S::inv_inertia(ii);
+                let t = angular::<V, S>(t);
+                let t0 = angular::<V, S>(t0);
+                let end = angular::<V, S>(*half) + t * (ii * hd);
+                let wh = end + t * (ii * hn);
+                *half = stored::<V, S>(wh);
+                *w = stored::<V, S>(wh + (t * 2.0 - t0) * (ii * hn));
             }
         }
     }
