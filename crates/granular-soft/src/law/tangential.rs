@@ -33,6 +33,8 @@ pub struct CundallStrack {
     stiffness: TangentialStiffness,
     damping: f64,
     damping_per_mass: f64,
+    // Whether either dashpot is non-zero.
+    damped: bool,
     mu_static: f64,
     mu_dynamic: f64,
 }
@@ -69,6 +71,7 @@ impl CundallStrack {
             stiffness,
             damping: 0.0,
             damping_per_mass: 0.0,
+            damped: false,
             mu_static: mu_s,
             mu_dynamic: mu_d,
         })
@@ -87,6 +90,7 @@ impl CundallStrack {
         self.damping = params::non_negative("tangential damping γ_t", damping)?;
         self.damping_per_mass =
             params::non_negative("tangential damping per mass", damping_per_mass)?;
+        self.damped = self.damping > 0.0 || self.damping_per_mass > 0.0;
         Ok(self)
     }
 
@@ -167,7 +171,9 @@ impl<V: Vector, N: NormalLaw> ContactForce<V, Spinning> for Frictional<N> {
         let g = c.tangential_velocity;
         spring -= g * (t.stiffness_at(c.overlap, &c.pair) * dt);
         let gamma = t.damping + t.damping_per_mass * c.pair.effective_mass;
-        let mut ft = spring - g * gamma;
+        // Without a dashpot (LAMMPS's dampflag 0) the force is the spring itself: the test is
+        // on a constant of the law, so the branch predicts.
+        let mut ft = if t.damped { spring - g * gamma } else { spring };
         let load = fn_.max(0.0);
         let trial = ft.length_squared();
         let static_cap = t.mu_static * load;
