@@ -145,56 +145,16 @@ impl<V: Vector, S: Spin> VelocityVerlet<V, S> {
     }
 }
 
-impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
-    const NAME: &'static str = "velocity Verlet";
-    const ORDER: u32 = 2;
-
-    fn init(&mut self, s: &mut State<'_, V, S>, _dt: f64) {
-        self.half = s.velocities.to_vec();
-        self.half_w = s.omegas.to_vec();
-    }
-
-    fn predict(&mut self, s: &mut State<'_, V, S>, dt: f64) {
-        let hdt = 0.5 * dt;
-        // One pass over zipped columns (no per-element bounds checks): half kick, drift, and
-        // the extrapolated end-of-step velocity a′ ≈ 2a − a_prev for the dashpots.
-        let columns = s
-            .positions
-            .iter_mut()
-            .zip(s.velocities.iter_mut())
-            .zip(self.half.iter_mut())
-            .zip(s.forces.iter().zip(s.previous_forces))
-            .zip(s.inv_masses);
-        for ((((x, v), half), (&f, &f0)), &im) in columns {
-            let a = f * im + gravity_on(s.gravity, im);
-            let vh = *v + a * hdt;
-            *half = vh;
-            *x += vh * dt;
-            // Gravity is common to a and a_prev and enters once.
-            *v = vh + (a + (f - f0) * im) * hdt;
-        }
-        if S::ROTATES {
-            let columns = s
-                .omegas
-                .iter_mut()
-                .zip(self.half_w.iter_mut())
-                .zip(s.torques.iter().zip(s.previous_torques))
-                .zip(s.inv_inertias);
-            for (((w, half), (&t, &t0)), &ii) in columns {
-                let ii = S::inv_inertia(ii);
-                let t = angular::<V, S>(t);
-                let t0 = angular::<V, S>(t0);
-                let wh = angular::<V, S>(*w) + t * (ii * hdt);
-                *half = stored::<V, S>(wh);
-                *w = stored::<V, S>(wh + (t * 2.0 - t0) * (ii * hdt));
-            }
-        }
-    }
-
-    fn correct_then_predict(&mut self, s: &mut State<'_, V, S>, done: f64, next: f64) {
-        // `correct` then `predict`, particle by particle: one pass over the columns instead
-        // of two, with the same operations in the same order (bitwise the same result).
+impl<V: Vector, S: Spin> VelocityVerlet<V, S> {
+    /// The predict pass: half kick, drift, and the extrapolated end-of-step velocity
+    /// a′ ≈ 2a − a_prev for the dashpots, over `next`. With `CORRECT` it starts from the
+    /// previous step (of length `done`) corrected by the current forces, as `correct` would
+    /// leave it (same operations in the same order), so that one pass over the columns
+    /// does both; without, from the stored velocities.
+    #[inline(always)]
+    fn kick_drift<const CORRECT: bool>(&mut self, s: &mut State<'_, V, S>, done: f64, next: f64) {
         let (hd, hn) = (0.5 * done, 0.5 * next);
+        // Zipped columns: no per-element bounds checks.
         let columns = s
             .positions
             .iter_mut()
@@ -204,10 +164,11 @@ impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
             .zip(s.inv_masses);
         for ((((x, v), half), (&f, &f0)), &im) in columns {
             let a = f * im + gravity_on(s.gravity, im);
-            let end = *half + a * hd;
-            let vh = end + a * hn;
+            let start = if CORRECT { *half + a * hd } else { *v };
+            let vh = start + a * hn;
             *half = vh;
             *x += vh * next;
+            // Gravity is common to a and a_prev and enters once.
             *v = vh + (a + (f - f0) * im) * hn;
         }
         if S::ROTATES {
@@ -221,12 +182,34 @@ impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
                 let ii = S::inv_inertia(ii);
                 let t = angular::<V, S>(t);
                 let t0 = angular::<V, S>(t0);
-                let end = angular::<V, S>(*half) + t * (ii * hd);
-                let wh = end + t * (ii * hn);
+                let start = if CORRECT {
+                    angular::<V, S>(*half) + t * (ii * hd)
+                } else {
+                    angular::<V, S>(*w)
+                };
+                let wh = start + t * (ii * hn);
                 *half = stored::<V, S>(wh);
                 *w = stored::<V, S>(wh + (t * 2.0 - t0) * (ii * hn));
             }
         }
+    }
+}
+
+impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
+    const NAME: &'static str = "velocity Verlet";
+    const ORDER: u32 = 2;
+
+    fn init(&mut self, s: &mut State<'_, V, S>, _dt: f64) {
+        self.half = s.velocities.to_vec();
+        self.half_w = s.omegas.to_vec();
+    }
+
+    fn predict(&mut self, s: &mut State<'_, V, S>, dt: f64) {
+        self.kick_drift::<false>(s, 0.0, dt);
+    }
+
+    fn correct_then_predict(&mut self, s: &mut State<'_, V, S>, done: f64, next: f64) {
+        self.kick_drift::<true>(s, done, next);
     }
 
     fn velocity_jump(&mut self, index: usize, jump: V) {

@@ -155,7 +155,7 @@ where
 /// added to both particles.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-fn touching_forces<V, S, L, const SHEARED: bool>(
+fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: bool>(
     batch: &[Touch<V>],
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
@@ -166,12 +166,7 @@ fn touching_forces<V, S, L, const SHEARED: bool>(
     worst: &mut Worst,
     deepest: &mut f64,
     dt: f64,
-) -> usize
-where
-    V: Vector,
-    S: Spin,
-    L: ContactForce<V, S>,
-{
+) -> usize {
     // Every column cut to the same length: one check of an index against `n` then covers
     // all the lookups of that particle.
     let n = c.x.len();
