@@ -290,6 +290,8 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             pairs: core::mem::take(&mut self.pairs),
             images: core::mem::take(&mut self.images),
             skin: self.skin,
+            periodic: core::array::from_fn(|a| a < V::DIM && b.periodic[a] && b.domain.is_some()),
+            lengths: core::array::from_fn(|a| if a < V::DIM { lengths.get(a) } else { 0.0 }),
         };
         for cz in 0..grid.n[2] {
             for cy in 0..grid.n[1] {
@@ -493,9 +495,37 @@ struct Found {
     pairs: Vec<(u64, u8)>,
     images: Vec<Image>,
     skin: f64,
+    // Periodic axes and box lengths, for the minimum image without Lees–Edwards.
+    periodic: [bool; 3],
+    lengths: [f64; 3],
 }
 
 impl Found {
+    /// The nearest periodic image of a separation between two positions inside the box.
+    /// Positions are wrapped into the box at every build, so |d| < L on a periodic axis and
+    /// one period at most separates d from its nearest image: a comparison finds it where
+    /// `Boundaries::separation` divides and rounds (a library call without SSE4.1). The two
+    /// can differ only at |d| = L/2, far beyond any pair a build keeps (L ≥ 3 cut-offs).
+    /// Returns the image too: x_i − x_j − d = Σ k_a L_a e_a.
+    #[inline]
+    fn minimum_image<V: Vector>(&self, mut d: V) -> (V, Image) {
+        let mut k: Image = [0; 3];
+        let axes = k.iter_mut().zip(self.periodic).zip(self.lengths);
+        for (a, ((slot, periodic), l)) in axes.enumerate().take(V::DIM) {
+            if periodic {
+                let x = d.get(a);
+                if x >= 0.5 * l {
+                    d.set(a, x - l);
+                    *slot = 1;
+                } else if x <= -0.5 * l {
+                    d.set(a, x + l);
+                    *slot = -1;
+                }
+            }
+        }
+        (d, k)
+    }
+
     /// Records the pair if its gap is below the skin.
     #[allow(clippy::too_many_arguments)]
     #[inline]
@@ -510,27 +540,34 @@ impl Found {
         offset: f64,
         lengths: V,
     ) {
-        let d = b.separation(x[i], x[j], t);
         let reach = radii[i] + radii[j] + self.skin;
-        if d.length_squared() >= reach * reach {
-            return;
-        }
-        // Integer image: x_i − x_j − d = Σ k_a L_a e_a (+ k_g · offset along the flow).
-        let mut rest = x[i] - x[j] - d;
-        let mut k: Image = [0; 3];
-        if let Some(le) = b.lees_edwards {
+        let k = if let Some(le) = b.lees_edwards {
+            let d = b.separation(x[i], x[j], t);
+            if d.length_squared() >= reach * reach {
+                return;
+            }
+            // Integer image: x_i − x_j − d = Σ k_a L_a e_a + k_g · offset along the flow.
+            let mut rest = x[i] - x[j] - d;
+            let mut k: Image = [0; 3];
             let g = le.gradient_axis;
             let kg = (rest.get(g) / lengths.get(g)).round();
             k[g] = kg as i32;
             rest.set(g, rest.get(g) - kg * lengths.get(g));
             rest.set(le.flow_axis, rest.get(le.flow_axis) - kg * offset);
-        }
-        for (a, slot) in k.iter_mut().enumerate().take(V::DIM) {
-            let la = lengths.get(a);
-            if la > 0.0 && b.periodic[a] {
-                *slot += (rest.get(a) / la).round() as i32;
+            for (a, slot) in k.iter_mut().enumerate().take(V::DIM) {
+                let la = lengths.get(a);
+                if la > 0.0 && b.periodic[a] {
+                    *slot += (rest.get(a) / la).round() as i32;
+                }
             }
-        }
+            k
+        } else {
+            let (d, k) = self.minimum_image(x[i] - x[j]);
+            if d.length_squared() >= reach * reach {
+                return;
+            }
+            k
+        };
         let (lo, hi, image) = if i < j {
             (i, j, k)
         } else {
