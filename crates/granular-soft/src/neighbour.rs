@@ -21,6 +21,9 @@ use crate::error::SoftError;
 /// the sliding offset at the build time).
 type Image = [i32; 3];
 
+/// Distinct images a list can index (its image column holds bytes).
+pub(crate) const IMAGES: usize = 256;
+
 /// A Verlet list in compressed rows with per-pair history `H` (zero-sized when the law has
 /// none).
 #[derive(Debug, Clone)]
@@ -28,8 +31,15 @@ pub struct VerletList<V, H> {
     skin: f64,
     pub(crate) start: Vec<u32>,
     pub(crate) partner: Vec<u32>,
+    // The row (first particle) of each entry, so a pass over the entries needs no loop per
+    // row, whose exits the branch predictor cannot learn.
+    pub(crate) row: Vec<u32>,
     pub(crate) image: Vec<u8>,
     pub(crate) history: Vec<H>,
+    // Whether `history[p]` holds entry p's history. An entry found apart at a force
+    // evaluation is only marked here (a branch-free store), and its stale history then
+    // stands for the default until the entry touches again or the list is rebuilt.
+    pub(crate) history_live: Vec<bool>,
     old_start: Vec<u32>,
     old_partner: Vec<u32>,
     old_history: Vec<H>,
@@ -82,14 +92,16 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             skin,
             start: vec![0],
             partner: Vec::new(),
+            row: Vec::new(),
             image: Vec::new(),
             history: Vec::new(),
+            history_live: Vec::new(),
             old_start: vec![0],
             old_partner: Vec::new(),
             old_history: Vec::new(),
             images: vec![[0; 3]],
-            shift: vec![V::ZERO],
-            velocity_shift: vec![V::ZERO],
+            shift: vec![V::ZERO; IMAGES],
+            velocity_shift: vec![V::ZERO; IMAGES],
             reference: Vec::new(),
             cell_start: Vec::new(),
             cell_items: Vec::new(),
@@ -109,6 +121,14 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
     /// How many times the list was built.
     pub(crate) fn builds(&self) -> u64 {
         self.builds
+    }
+
+    /// The history of entry `p` (the default for an entry out of contact).
+    pub(crate) fn history(&self, p: usize) -> H {
+        match self.history_live.get(p) {
+            Some(true) => self.history[p],
+            _ => H::default(),
+        }
     }
 
     /// Number of stored pairs.
@@ -159,6 +179,10 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             self.shift.push(s);
             self.velocity_shift.push(w);
         }
+        // One slot per possible image index (a byte): the force pass then looks a shift up
+        // without a bounds check.
+        self.shift.resize(IMAGES, V::ZERO);
+        self.velocity_shift.resize(IMAGES, V::ZERO);
     }
 
     /// The cut-off of the cell search: the largest contact distance plus the skin.
@@ -266,6 +290,8 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             pairs: core::mem::take(&mut self.pairs),
             images: core::mem::take(&mut self.images),
             skin: self.skin,
+            periodic: core::array::from_fn(|a| a < V::DIM && b.periodic[a] && b.domain.is_some()),
+            lengths: core::array::from_fn(|a| if a < V::DIM { lengths.get(a) } else { 0.0 }),
         };
         for cz in 0..grid.n[2] {
             for cy in 0..grid.n[1] {
@@ -307,24 +333,37 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         self.images = found.images;
         // Rows by lower index, partners sorted; carry history over by merging rows.
         self.pairs.sort_unstable_by_key(|&(key, _)| key);
+        let has_history = core::mem::size_of::<H>() > 0;
+        if has_history {
+            // Stale histories become the default they stand for before they are carried.
+            for (h, &live) in self.history.iter_mut().zip(&self.history_live) {
+                if !live {
+                    *h = H::default();
+                }
+            }
+        }
         core::mem::swap(&mut self.start, &mut self.old_start);
         core::mem::swap(&mut self.partner, &mut self.old_partner);
         core::mem::swap(&mut self.history, &mut self.old_history);
         self.start.clear();
         self.start.resize(n + 1, 0);
         self.partner.clear();
+        self.row.clear();
         self.image.clear();
         self.history.clear();
         for &(key, img) in &self.pairs {
             let (i, j) = ((key >> 32) as usize, (key & 0xffff_ffff) as u32);
             self.start[i + 1] += 1;
             self.partner.push(j);
+            self.row.push(i as u32);
             self.image.push(img);
         }
         for i in 0..n {
             self.start[i + 1] += self.start[i];
         }
-        let has_history = core::mem::size_of::<H>() > 0;
+        // Every carried history is live; a fresh one is the default, which is live too.
+        self.history_live.clear();
+        self.history_live.resize(self.partner.len(), true);
         if has_history && let Some(perm) = renumbered {
             self.history.resize(self.partner.len(), H::default());
             self.carry_renumbered(perm, swap);
@@ -456,9 +495,37 @@ struct Found {
     pairs: Vec<(u64, u8)>,
     images: Vec<Image>,
     skin: f64,
+    // Periodic axes and box lengths, for the minimum image without Lees–Edwards.
+    periodic: [bool; 3],
+    lengths: [f64; 3],
 }
 
 impl Found {
+    /// The nearest periodic image of a separation between two positions inside the box.
+    /// Positions are wrapped into the box at every build, so |d| < L on a periodic axis and
+    /// one period at most separates d from its nearest image: a comparison finds it where
+    /// `Boundaries::separation` divides and rounds (a library call without SSE4.1). The two
+    /// can differ only at |d| = L/2, far beyond any pair a build keeps (L ≥ 3 cut-offs).
+    /// Returns the image too: x_i − x_j − d = Σ k_a L_a e_a.
+    #[inline]
+    fn minimum_image<V: Vector>(&self, mut d: V) -> (V, Image) {
+        let mut k: Image = [0; 3];
+        let axes = k.iter_mut().zip(self.periodic).zip(self.lengths);
+        for (a, ((slot, periodic), l)) in axes.enumerate().take(V::DIM) {
+            if periodic {
+                let x = d.get(a);
+                if x >= 0.5 * l {
+                    d.set(a, x - l);
+                    *slot = 1;
+                } else if x <= -0.5 * l {
+                    d.set(a, x + l);
+                    *slot = -1;
+                }
+            }
+        }
+        (d, k)
+    }
+
     /// Records the pair if its gap is below the skin.
     #[allow(clippy::too_many_arguments)]
     #[inline]
@@ -473,27 +540,34 @@ impl Found {
         offset: f64,
         lengths: V,
     ) {
-        let d = b.separation(x[i], x[j], t);
         let reach = radii[i] + radii[j] + self.skin;
-        if d.length_squared() >= reach * reach {
-            return;
-        }
-        // Integer image: x_i − x_j − d = Σ k_a L_a e_a (+ k_g · offset along the flow).
-        let mut rest = x[i] - x[j] - d;
-        let mut k: Image = [0; 3];
-        if let Some(le) = b.lees_edwards {
+        let k = if let Some(le) = b.lees_edwards {
+            let d = b.separation(x[i], x[j], t);
+            if d.length_squared() >= reach * reach {
+                return;
+            }
+            // Integer image: x_i − x_j − d = Σ k_a L_a e_a + k_g · offset along the flow.
+            let mut rest = x[i] - x[j] - d;
+            let mut k: Image = [0; 3];
             let g = le.gradient_axis;
             let kg = (rest.get(g) / lengths.get(g)).round();
             k[g] = kg as i32;
             rest.set(g, rest.get(g) - kg * lengths.get(g));
             rest.set(le.flow_axis, rest.get(le.flow_axis) - kg * offset);
-        }
-        for (a, slot) in k.iter_mut().enumerate().take(V::DIM) {
-            let la = lengths.get(a);
-            if la > 0.0 && b.periodic[a] {
-                *slot += (rest.get(a) / la).round() as i32;
+            for (a, slot) in k.iter_mut().enumerate().take(V::DIM) {
+                let la = lengths.get(a);
+                if la > 0.0 && b.periodic[a] {
+                    *slot += (rest.get(a) / la).round() as i32;
+                }
             }
-        }
+            k
+        } else {
+            let (d, k) = self.minimum_image(x[i] - x[j]);
+            if d.length_squared() >= reach * reach {
+                return;
+            }
+            k
+        };
         let (lo, hi, image) = if i < j {
             (i, j, k)
         } else {
