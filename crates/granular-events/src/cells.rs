@@ -187,6 +187,36 @@ impl<V: Vector> CellList<V> {
         shift
     }
 
+    /// The particles cell by cell, cells in row-major order (x fastest), members in their
+    /// order within a cell: `order[new] = old`, the permutation that numbers the particles
+    /// in cell order. O(N + cells), no sort.
+    pub fn cell_order(&self) -> Vec<u32> {
+        let mut order = Vec::with_capacity(self.coords.len());
+        for (c, cell) in self.cells.iter().enumerate() {
+            let len = cell.len as usize;
+            order.extend_from_slice(&cell.items[..len.min(INLINE)]);
+            if len > INLINE {
+                order.extend_from_slice(&self.spill[c]);
+            }
+        }
+        order
+    }
+
+    /// Follows a renumbering of the particles: `order[new] = old` and `new_index[old] =
+    /// new`. Cell coordinates move with their particles, members are renamed in place.
+    pub fn renumber(&mut self, order: &[u32], new_index: &[u32]) {
+        self.coords = order.iter().map(|&old| self.coords[old as usize]).collect();
+        for cell in &mut self.cells {
+            let len = (cell.len as usize).min(INLINE);
+            for i in &mut cell.items[..len] {
+                *i = new_index[*i as usize];
+            }
+        }
+        for i in self.spill.iter_mut().flatten() {
+            *i = new_index[*i as usize];
+        }
+    }
+
     /// Lower and upper face of particle `i`'s cell along `axis`; ∓∞ for the outer faces of
     /// the first and last cell of a non-periodic axis.
     #[inline]

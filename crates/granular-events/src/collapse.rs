@@ -195,8 +195,11 @@ impl CollapseDetector {
     }
 }
 
-/// Per-particle history the detector keeps (56 bytes).
+/// Per-particle history the detector keeps (52 bytes, aligned to one cache line: both
+/// partners' histories are read and written at every collision, and at 56 bytes three in
+/// four straddled two lines).
 #[derive(Debug, Clone, Copy)]
+#[repr(C, align(64))]
 pub(crate) struct Track {
     last: f64,
     dt1: f64,

@@ -57,6 +57,8 @@ pub mod stats;
 
 pub use calendar::{EventCalendar, LazyHeap, TournamentTree};
 pub use collapse::{CollapseDetector, CollapsePolicy};
-pub use engine::{EngineBuilder, Event, EventDriven, EventKind, START_TOLERANCE};
+pub use engine::{
+    DEFAULT_RENUMBER_EVERY, EngineBuilder, Event, EventDriven, EventKind, START_TOLERANCE,
+};
 pub use error::{CollapseReason, EventsError};
 pub use stats::Stats;

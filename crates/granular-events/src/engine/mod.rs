@@ -22,6 +22,7 @@
 
 mod predict;
 mod process;
+mod renumber;
 
 use std::time::Instant;
 
@@ -45,6 +46,10 @@ pub(crate) use predict::{Images, Quadratic, State, exit_time};
 /// approaching collides at once, so an overlap never grows beyond a few ulp of the
 /// coordinates (docs/theory.md; checked to 1e-9 σ by the dense-gas tests).
 pub const START_TOLERANCE: f64 = 1e-9;
+
+/// Default collisions per particle between two renumberings of the particles in cell
+/// order ([`EngineBuilder::renumber_every`]).
+pub const DEFAULT_RENUMBER_EVERY: f64 = 10.0;
 
 /// What a particle's next event is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,9 +80,10 @@ struct Crossing {
     dir: i8,
 }
 
-/// A particle's pending predictions, its [`Slot`] and its [`Crossing`], packed into one
-/// 32-byte record: an event reads both, and one cache line instead of two per particle
-/// (separate arrays of the two cost ≈ 1.4 lines).
+/// A particle's pending predictions, its [`Slot`] and its [`Crossing`], and its own
+/// collision counter, packed into one 32-byte record: an event reads all three, and one
+/// cache line instead of two per particle (separate arrays of the two predictions cost
+/// ≈ 1.4 lines; the counter in an array of its own one more miss per partner).
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(32))]
 struct Agenda {
@@ -85,6 +91,9 @@ struct Agenda {
     cross_time: f64,
     partner: u32,
     count: u32,
+    /// The low 32 bits of the particle's collision count, which date predictions (a
+    /// prediction whose partner's counter moved is stale).
+    own: u32,
     kind: Kind,
     axis: u8,
     dir: i8,
@@ -96,6 +105,7 @@ impl Agenda {
         cross_time: f64::INFINITY,
         partner: 0,
         count: 0,
+        own: 0,
         kind: Kind::None,
         axis: 0,
         dir: 0,
@@ -214,6 +224,8 @@ pub struct EngineBuilder<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     tc: Option<f64>,
     elastic_below: Option<f64>,
     lookahead: Option<f64>,
+    spatial_order: bool,
+    renumber_every: f64,
     _calendar: core::marker::PhantomData<Q>,
 }
 
@@ -230,6 +242,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>> EventDriven<V, S, L> {
             tc: None,
             elastic_below: None,
             lookahead: None,
+            spatial_order: true,
+            renumber_every: DEFAULT_RENUMBER_EVERY,
             _calendar: core::marker::PhantomData,
         }
     }
@@ -281,6 +295,28 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         self
     }
 
+    /// Whether the engine numbers its particles internally in cell order (default `true`):
+    /// at the start and again every [`renumber_every`](Self::renumber_every) collisions per
+    /// particle as they diffuse, so that neighbours in space stay neighbours in memory. The
+    /// scene, [`EventDriven::collisions_of`], events and errors keep the user's numbering
+    /// either way. Renumbering moves records only, never a state, so the trajectories are
+    /// the same bit for bit except for the order of events at equal times.
+    #[must_use]
+    pub fn spatial_order(mut self, on: bool) -> Self {
+        self.spatial_order = on;
+        self
+    }
+
+    /// Collisions per particle between two renumberings in cell order (default
+    /// [`DEFAULT_RENUMBER_EVERY`]; `f64::INFINITY`: only at the start). Each renumbering
+    /// costs O(N) moves of records, about as much as a few hundredths of a collision per
+    /// particle.
+    #[must_use]
+    pub fn renumber_every(mut self, collisions_per_particle: f64) -> Self {
+        self.renumber_every = collisions_per_particle;
+        self
+    }
+
     /// Uses calendar `Q2` (e.g. [`LazyHeap`](crate::LazyHeap)) in place of the default
     /// [`TournamentTree`].
     #[must_use]
@@ -294,6 +330,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             tc: self.tc,
             elastic_below: self.elastic_below,
             lookahead: self.lookahead,
+            spatial_order: self.spatial_order,
+            renumber_every: self.renumber_every,
             _calendar: core::marker::PhantomData,
         }
     }
@@ -316,6 +354,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             .elastic_below
             .map(|v| positive("threshold speed", v))
             .transpose()?;
+        let renumber_every = if self.renumber_every.is_infinite() && self.renumber_every > 0.0 {
+            f64::INFINITY
+        } else {
+            positive(
+                "collisions per particle between renumberings",
+                self.renumber_every,
+            )?
+        };
         if scene.boundaries().lees_edwards.is_some() {
             return Err(EventsError::Unsupported(
                 "Lees–Edwards boundaries are not simulated by the event-driven engine".into(),
@@ -369,7 +415,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         // Internally the particles are numbered cell by cell, so the neighbours an event
         // scans lie in a few runs of memory rather than all over it.
         let mut order: Vec<u32> = (0..n as u32).collect();
-        order.sort_by_key(|&i| cells.index(cells.coords[i as usize]));
+        if self.spatial_order {
+            order.sort_by_key(|&i| cells.index(cells.coords[i as usize]));
+        }
         let mut rank = vec![0u32; n];
         for (k, &i) in order.iter().enumerate() {
             rank[i as usize] = k as u32;
@@ -393,19 +441,24 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             |t| positive("wall look-ahead", t).map_err(EventsError::from),
         )?;
         let inv_mass = permute(p.inv_masses());
+        let radius = permute(p.radii());
         let kinetic = state
             .iter()
             .zip(&inv_mass)
             .filter(|(_, w)| **w > 0.0)
             .map(|(s, w)| 0.5 * s.vel.length_squared() / w)
             .sum();
-        let mut engine = EventDriven {
-            radius: permute(p.radii()),
-            uniform_radius: p
-                .radii()
+        let same = |column: &[f64]| {
+            column
                 .first()
-                .filter(|&&a| p.radii().iter().all(|&b| b.to_bits() == a.to_bits()))
-                .map(|&a| 2.0 * a),
+                .copied()
+                .filter(|&a| column.iter().all(|&b| b.to_bits() == a.to_bits()))
+        };
+        let uniform_body = same(&inv_mass).zip(same(&radius));
+        let mut engine = EventDriven {
+            uniform_body,
+            uniform_radius: same(&radius).map(|a| 2.0 * a),
+            radius,
             inv_mass,
             inv_inertia: order
                 .iter()
@@ -439,6 +492,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             stalled: 0,
             totals: Stats::default(),
             run: Stats::default(),
+            renumber_after: if self.spatial_order && renumber_every.is_finite() {
+                // At least one collision between renumberings.
+                ((renumber_every * n as f64).ceil() as u64).max(1)
+            } else {
+                u64::MAX
+            },
+            since_renumbered: 0,
         };
         for i in 0..n {
             engine.predict(i);
@@ -553,6 +613,8 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     radius: Vec<f64>,
     /// The contact distance 2a when all radii are equal (saves a load per neighbour).
     uniform_radius: Option<f64>,
+    /// Inverse mass and radius when all particles have the same.
+    uniform_body: Option<(f64, f64)>,
     inv_mass: Vec<f64>,
     inv_inertia: Vec<S::InvInertia>,
     omega: Vec<S::Omega<V>>,
@@ -561,8 +623,7 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     order: Vec<u32>,
     /// Internal index of each scene particle.
     rank: Vec<u32>,
-    /// Collisions of each particle; its low 32 bits are the counter that dates predictions
-    /// (a prediction whose partner's counter moved is stale).
+    /// Collisions of each particle (its low 32 bits also in [`Agenda::own`]).
     collisions_of: Vec<u64>,
     agenda: Vec<Agenda>,
     queue: Q,
@@ -584,6 +645,11 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     stalled: u64,
     totals: Stats,
     run: Stats,
+    /// Particle–particle collisions between two renumberings in cell order (`u64::MAX`:
+    /// never).
+    renumber_after: u64,
+    /// Particle–particle collisions since the last renumbering.
+    since_renumbered: u64,
 }
 
 impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriven<V, S, L, Q> {
@@ -669,10 +735,21 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
     }
 
+    /// Radius of particle `i` (no load when all radii are equal).
+    #[inline]
+    fn radius_of(&self, i: usize) -> f64 {
+        self.uniform_radius
+            .map_or_else(|| self.radius[i], |d| 0.5 * d)
+    }
+
     fn body(&self, i: usize) -> Body<V, S> {
+        // Equal particles (the common case): two loads fewer per partner of a collision.
+        let (inv_mass, radius) = self
+            .uniform_body
+            .unwrap_or_else(|| (self.inv_mass[i], self.radius[i]));
         Body {
-            inv_mass: self.inv_mass[i],
-            radius: self.radius[i],
+            inv_mass,
+            radius,
             inv_inertia: self.inv_inertia[i],
             velocity: self.state[i].vel,
             omega: self.omega[i],
@@ -761,7 +838,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             self.set_slot(i, best);
             return;
         }
-        let a_i = self.radius[i];
+        let a_i = self.radius_of(i);
         let flight = Flight {
             t0: now,
             position: me.pos,
@@ -818,7 +895,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let now = self.time;
         let me = self.state[i];
         let resting_any = !self.resting.is_empty();
-        let count_i = self.collisions_of[i] as u32;
+        let count_i = self.agenda[i].own;
         // Equal radii (the common case): no load of radii at all.
         let a_i = if self.uniform_radius.is_some() {
             0.0
@@ -831,7 +908,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             queue,
             images,
             radius,
-            collisions_of,
             resting,
             gravity,
             uniform_radius,
@@ -869,7 +945,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 best = Slot {
                     time: t,
                     partner: j as u32,
-                    count: collisions_of[j] as u32,
+                    count: agenda[j].own,
                     kind: Kind::Pair,
                 };
             }
@@ -943,7 +1019,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             }
             Kind::Pair => {
                 let j = slot.partner as usize;
-                if self.collisions_of[j] as u32 == slot.count {
+                if self.agenda[j].own == slot.count {
                     self.pair_collision(i, j)?;
                     EventKind::Collision { i, j }
                 } else {
@@ -976,6 +1052,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// # Errors
     /// As [`advance_to`](Engine::advance_to).
     pub fn step(&mut self, limit: f64) -> Result<Option<Event>, EventsError> {
+        self.renumber_if_due();
         let Some((i, t)) = self.queue.earliest() else {
             return Ok(None);
         };
@@ -993,7 +1070,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.totals.absorb(&self.run);
         Ok(Some(Event {
             time: t,
-            kind: kind?,
+            kind: self.in_user_numbering(kind?),
         }))
     }
 }
@@ -1041,7 +1118,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
 
 impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriven<V, S, L, Q> {
     fn run_until(&mut self, t_end: f64) -> Result<(), EventsError> {
-        while let Some((i, t)) = self.queue.earliest() {
+        loop {
+            self.renumber_if_due();
+            let Some((i, t)) = self.queue.earliest() else {
+                break;
+            };
             if t > t_end {
                 break;
             }

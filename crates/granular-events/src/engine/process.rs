@@ -59,8 +59,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.run.virial += impulse.dot(dr);
         self.run.dissipated += dissipated;
         self.run.collisions += 1;
-        self.collisions_of[i] += 1;
-        self.collisions_of[j] += 1;
+        self.since_renumbered += 1;
+        self.count_collision(i);
+        self.count_collision(j);
         if !self.resting.is_empty() {
             self.after_hit_while_resting(i);
             self.after_hit_while_resting(j);
@@ -73,9 +74,16 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         Ok(())
     }
 
+    /// One more collision of particle `i`: its predictions dated before are stale.
+    #[inline]
+    fn count_collision(&mut self, i: usize) {
+        self.collisions_of[i] += 1;
+        self.agenda[i].own = self.collisions_of[i] as u32;
+    }
+
     pub(super) fn wall_collision(&mut self, i: usize, w: usize) -> Result<(), EventsError> {
         self.bring(i);
-        let c = self.walls[w].contact(self.state[i].pos, self.radius[i], self.time);
+        let c = self.walls[w].contact(self.state[i].pos, self.radius_of(i), self.time);
         let mut bi = self.body(i);
         let mut bw = Body::wall(c.wall_velocity);
         let ke_before = self.pair_energy(&bi, &bw);
@@ -94,7 +102,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.kinetic += self.pair_energy(&bi, &bw) - ke_before;
         self.run.dissipated += dissipated;
         self.run.wall_collisions += 1;
-        self.collisions_of[i] += 1;
+        self.count_collision(i);
         self.check_collapse(i, None, -g_n)?;
         self.predict(i);
         Ok(())
@@ -122,7 +130,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     ) -> Result<(), EventsError> {
         let now = self.time;
         let closing = speed * (now - self.tracks[i].last());
-        let scale = self.state[i].pos.abs().max_element() + self.radius[i];
+        let scale = self.state[i].pos.abs().max_element() + self.radius_of(i);
         let Some(reason) = self
             .detector
             .record(&mut self.tracks[i], now, closing, scale)
@@ -267,7 +275,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                     best = Slot {
                         time: t,
                         partner: j as u32,
-                        count: self.collisions_of[j] as u32,
+                        count: self.agenda[j].own,
                         kind: Kind::Pair,
                     };
                 }
