@@ -24,6 +24,17 @@ struct Cell {
     items: [u32; INLINE],
 }
 
+/// Where a particle is: its cell coordinates (authoritative: set at crossings, never
+/// recomputed from a position, so roundoff cannot put a particle in two minds), and a label
+/// its owner gives it — the engine keeps the user's index of the particle there, read with
+/// the coordinates at the particle's every event instead of from an array of its own.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C, align(16))]
+pub(crate) struct Place {
+    pub cell: [i32; 3],
+    pub label: u32,
+}
+
 /// A uniform grid over `[lo, lo + n·side)`; on non-periodic axes the first and last cells
 /// extend to ∓∞, so a particle outside the region still has a cell.
 #[derive(Debug, Clone)]
@@ -36,9 +47,8 @@ pub(crate) struct CellList<V: Vector> {
     cells: Vec<Cell>,
     /// Members beyond [`INLINE`], per cell (empty unless a cell overflows).
     spill: Vec<Vec<u32>>,
-    /// Cell coordinates of each particle (authoritative: set at crossings, never recomputed
-    /// from a position, so roundoff cannot put a particle in two minds).
-    pub coords: Vec<[i32; 3]>,
+    /// Cell coordinates and label of each particle.
+    pub places: Vec<Place>,
     /// Index offsets of the 3^d cells around an interior cell, x fastest.
     stencil: Vec<isize>,
     /// Index offsets of the layer of 3^(d−1) cells at ∓1 (`[axis][0]`) and ±1 (`[axis][1]`)
@@ -93,7 +103,7 @@ impl<V: Vector> CellList<V> {
             periodic,
             cells: vec![Cell::default(); total],
             spill: Vec::new(),
-            coords: Vec::new(),
+            places: Vec::new(),
             stencil: stencil::<V>(dims, None),
             layers: core::array::from_fn(|a| [-1, 1].map(|dir| stencil::<V>(dims, Some((a, dir))))),
         }
@@ -123,11 +133,19 @@ impl<V: Vector> CellList<V> {
         (c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])) as usize
     }
 
-    /// Inserts particles `0..positions.len()` at their positions.
+    /// Inserts particles `0..positions.len()` at their positions, each labelled with its
+    /// index.
     pub fn fill(&mut self, positions: &[V]) {
-        self.coords = positions.iter().map(|&p| self.coords_of(p)).collect();
+        self.places = positions
+            .iter()
+            .enumerate()
+            .map(|(i, &p)| Place {
+                cell: self.coords_of(p),
+                label: i as u32,
+            })
+            .collect();
         for i in 0..positions.len() {
-            let cell = self.index(self.coords[i]);
+            let cell = self.index(self.places[i].cell);
             self.insert(cell, i as u32);
         }
     }
@@ -169,9 +187,9 @@ impl<V: Vector> CellList<V> {
     /// Moves particle `i` one cell along `axis` in direction `dir` (±1). Returns the shift
     /// (−L, 0 or +L along `axis`) to add to its position when it crossed a periodic boundary.
     pub fn step(&mut self, i: usize, axis: usize, dir: i32) -> f64 {
-        let old = self.index(self.coords[i]);
+        let old = self.index(self.places[i].cell);
         self.remove(old, i as u32);
-        let mut k = self.coords[i][axis] + dir;
+        let mut k = self.places[i].cell[axis] + dir;
         let mut shift = 0.0;
         let length = self.side.get(axis) * f64::from(self.dims[axis]);
         if k < 0 {
@@ -181,8 +199,8 @@ impl<V: Vector> CellList<V> {
             k -= self.dims[axis];
             shift = -length;
         }
-        self.coords[i][axis] = k;
-        let new = self.index(self.coords[i]);
+        self.places[i].cell[axis] = k;
+        let new = self.index(self.places[i].cell);
         self.insert(new, i as u32);
         shift
     }
@@ -191,7 +209,7 @@ impl<V: Vector> CellList<V> {
     /// order within a cell: `order[new] = old`, the permutation that numbers the particles
     /// in cell order. O(N + cells), no sort.
     pub fn cell_order(&self) -> Vec<u32> {
-        let mut order = Vec::with_capacity(self.coords.len());
+        let mut order = Vec::with_capacity(self.places.len());
         for (c, cell) in self.cells.iter().enumerate() {
             let len = cell.len as usize;
             order.extend_from_slice(&cell.items[..len.min(INLINE)]);
@@ -203,9 +221,10 @@ impl<V: Vector> CellList<V> {
     }
 
     /// Follows a renumbering of the particles: `order[new] = old` and `new_index[old] =
-    /// new`. Cell coordinates move with their particles, members are renamed in place.
+    /// new`. Places (coordinates and labels) move with their particles, members are renamed
+    /// in place.
     pub fn renumber(&mut self, order: &[u32], new_index: &[u32]) {
-        self.coords = order.iter().map(|&old| self.coords[old as usize]).collect();
+        self.places = order.iter().map(|&old| self.places[old as usize]).collect();
         for cell in &mut self.cells {
             let len = (cell.len as usize).min(INLINE);
             for i in &mut cell.items[..len] {
@@ -221,7 +240,7 @@ impl<V: Vector> CellList<V> {
     /// the first and last cell of a non-periodic axis.
     #[inline]
     pub fn faces(&self, i: usize, axis: usize) -> (f64, f64) {
-        let k = self.coords[i][axis];
+        let k = self.places[i].cell[axis];
         let s = self.side.get(axis);
         let lo = self.lo.get(axis) + f64::from(k) * s;
         let hi = lo + s;
@@ -250,7 +269,7 @@ impl<V: Vector> CellList<V> {
     #[inline]
     pub fn new_layer(&self, i: usize, axis: usize, dir: i32) -> Option<i32> {
         let d = self.dims[axis];
-        let layer = self.coords[i][axis] + dir;
+        let layer = self.places[i].cell[axis] + dir;
         if self.periodic[axis] {
             Some(layer.rem_euclid(d))
         } else {
@@ -285,7 +304,7 @@ impl<V: Vector> CellList<V> {
     /// length) and the write position advances by its length.
     #[inline]
     pub fn gather(&self, i: usize, only: Option<(usize, i32)>, near: &mut Near) -> bool {
-        let c = self.coords[i];
+        let c = self.places[i].cell;
         near.spill.clear();
         if let Some(base) = self.interior(c) {
             // The common case: fixed offsets, no wrap-around, no clipping.
@@ -435,7 +454,7 @@ mod tests {
         assert_eq!(seen, vec![1]); // across the periodic x edge, not the far one
         // Leaving cell 0 downwards along x wraps to cell 9 and shifts the position by +L.
         let shift = c.step(0, 0, -1);
-        assert!((shift - 10.0).abs() < 1e-12 && c.coords[0][0] == 9);
+        assert!((shift - 10.0).abs() < 1e-12 && c.places[0].cell[0] == 9);
         // More members than fit in place spill over and come back out intact.
         let crowd: Vec<DVec2> = (0..20)
             .map(|k| DVec2::new(5.0 + 0.01 * f64::from(k), 5.5))

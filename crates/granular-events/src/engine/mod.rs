@@ -412,11 +412,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             half: length * 0.5,
         };
         check_start(&scene, &cells, &images)?;
-        // Internally the particles are numbered cell by cell, so the neighbours an event
-        // scans lie in a few runs of memory rather than all over it.
+        // Internally the particles are numbered cell by cell (unless told otherwise), so the
+        // neighbours an event scans lie in a few runs of memory rather than all over it.
         let mut order: Vec<u32> = (0..n as u32).collect();
         if self.spatial_order {
-            order.sort_by_key(|&i| cells.index(cells.coords[i as usize]));
+            order.sort_by_key(|&i| cells.index(cells.places[i as usize].cell));
         }
         let mut rank = vec![0u32; n];
         for (k, &i) in order.iter().enumerate() {
@@ -435,6 +435,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         let positions: Vec<V> = state.iter().map(|s| s.pos).collect();
         cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
         cells.fill(&positions);
+        for (place, &user) in cells.places.iter_mut().zip(&order) {
+            place.label = user;
+        }
         let gravity = scene.gravity().unwrap_or(V::ZERO);
         let lookahead = self.lookahead.map_or_else(
             || default_lookahead(&scene, d_max),
@@ -465,7 +468,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
                 .map(|&i| p.inv_inertias()[i as usize])
                 .collect(),
             omega: order.iter().map(|&i| p.omegas()[i as usize]).collect(),
-            order,
             rank,
             walls: scene.walls().to_vec(),
             scene,
@@ -619,9 +621,8 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     inv_inertia: Vec<S::InvInertia>,
     omega: Vec<S::Omega<V>>,
     walls: Vec<SceneWall<V>>,
-    /// Scene index of each internal particle (internal order is by cell).
-    order: Vec<u32>,
-    /// Internal index of each scene particle.
+    /// Internal index of each scene particle (the scene index of an internal particle is
+    /// the label of its place in `cells`).
     rank: Vec<u32>,
     /// Collisions of each particle (its low 32 bits also in [`Agenda::own`]).
     collisions_of: Vec<u64>,
@@ -733,6 +734,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             let (p, v) = s.at(self.time, g, self.has_gravity);
             (s.pos, s.vel, s.t) = (p, v, self.time);
         }
+    }
+
+    /// The scene's index of internal particle `i`.
+    #[inline]
+    fn user(&self, i: usize) -> usize {
+        self.cells.places[i].label as usize
     }
 
     /// Radius of particle `i` (no load when all radii are equal).
@@ -980,7 +987,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let bounds = *self.scene.boundaries();
         let p = self.scene.particles_mut();
         let (pos, vel) = p.kinematics_mut();
-        for (s, &i) in self.state.iter().zip(&self.order) {
+        for (s, place) in self.state.iter().zip(&self.cells.places) {
+            let i = place.label;
             let (x, v) = (&mut pos[i as usize], &mut vel[i as usize]);
             *x = s.pos;
             *v = s.vel;
@@ -989,8 +997,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
         if S::ROTATES {
             let omegas = p.omegas_mut();
-            for (w, &i) in self.omega.iter().zip(&self.order) {
-                omegas[i as usize] = *w;
+            for (w, place) in self.omega.iter().zip(&self.cells.places) {
+                omegas[place.label as usize] = *w;
             }
         }
     }

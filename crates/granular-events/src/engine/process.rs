@@ -33,8 +33,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             // Coincident centres: no normal exists. Only reachable from a start overlap the
             // builder rejects, so report it as that overlap.
             return Err(EventsError::Overlap {
-                i: self.order[i] as usize,
-                j: self.order[j] as usize,
+                i: self.user(i),
+                j: self.user(j),
                 overlap: self.radius[i] + self.radius[j],
                 tolerance: 0.0,
             });
@@ -150,8 +150,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             CollapsePolicy::Rest => {
                 if !self.put_to_rest(i) {
                     return Err(EventsError::CannotRest {
-                        particle: self.order[i] as usize,
-                        partner: partner.map(|k| self.order[k] as usize),
+                        particle: self.user(i),
+                        partner: partner.map(|k| self.user(k)),
                         time: self.time,
                         reason,
                     });
@@ -168,7 +168,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         EventsError::InelasticCollapse {
             particles: core::iter::once(i)
                 .chain(partner)
-                .map(|k| self.order[k] as usize)
+                .map(|k| self.user(k))
                 .collect(),
             time: self.time,
             collisions: self.totals.all_collisions() + self.run.all_collisions(),

@@ -3,15 +3,17 @@
 //! An event reads the states of the particles in the adjacent cells. Numbered cell by cell
 //! (row-major cell order, as at the start), those lie in a few short runs of memory; as the
 //! particles diffuse, the numbering decorrelates from their positions and every neighbour
-//! becomes a separate trip to memory. So every [`DEFAULT_RENUMBER_EVERY`](super::DEFAULT_RENUMBER_EVERY)
-//! collisions per particle (by default) the engine numbers them in cell order again.
+//! becomes a separate trip to memory. So every
+//! [`DEFAULT_RENUMBER_EVERY`](super::DEFAULT_RENUMBER_EVERY) collisions per particle (by
+//! default) the engine numbers them in cell order again.
 //!
 //! Nothing is predicted again and no state is advanced: each state carries its own time,
-//! so the records (states, predictions, counters, detector histories, cell coordinates)
-//! are only moved, the partners named by predictions and the members of the cells renamed,
-//! and the calendar refilled with the same times. The trajectories are the same bit for
-//! bit; only events at exactly equal times may come in another order (the calendar breaks
-//! ties by index).
+//! so the records (states, predictions, counters, detector histories, cell places with the
+//! user's indices) are only moved, the partners named by predictions and the members of
+//! the cells renamed, and the calendar refilled with the same times. The trajectories are
+//! the same bit for bit; only events at exactly equal times may come in another order (the
+//! calendar breaks ties by index), which can swap the roles of i and j in a collision and
+//! so move sums over collisions (the virial) by roundoff.
 
 use granular_collision::CollisionLaw;
 use granular_core::Spin;
@@ -37,7 +39,10 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
     }
 
-    /// Numbers the particles in cell order (see the module documentation).
+    /// Numbers the particles in cell order (see the module documentation). Out of line:
+    /// rare, and it would crowd the event loop it is called from.
+    #[cold]
+    #[inline(never)]
     fn renumber(&mut self) {
         self.since_renumbered = 0;
         let order = self.cells.cell_order();
@@ -65,7 +70,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         permute(&mut self.agenda, &order);
         permute(&mut self.tracks, &order);
         permute(&mut self.resting, &order);
-        permute(&mut self.order, &order);
         for a in &mut self.agenda {
             if a.kind == Kind::Pair {
                 a.partner = new_index[a.partner as usize];
@@ -85,7 +89,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
 
     /// `kind` with the particles named as the scene numbers them.
     pub(super) fn in_user_numbering(&self, kind: EventKind) -> EventKind {
-        let user = |i: usize| self.order[i] as usize;
+        let user = |i: usize| self.user(i);
         match kind {
             EventKind::Collision { i, j } => EventKind::Collision {
                 i: user(i),
