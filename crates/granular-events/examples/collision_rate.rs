@@ -25,23 +25,18 @@ fn on_cpu() -> Duration {
         .map_or(Duration::ZERO, Duration::from_nanos)
 }
 
+/// The elastic gas of the probe.
+type Gas = EventDriven<DVec3, granular_core::Spinless, PerfectSlip>;
+
 /// Processes events until `collisions` collisions in all; a function of its own so that
 /// `valgrind --tool=callgrind --toggle-collect='*measure*'` counts only this part.
 #[inline(never)]
-fn measure<E: std::fmt::Debug + Clone>(
-    engine: &mut EventDriven<DVec3, granular_core::Spinless, PerfectSlip, E>,
-    collisions: u64,
-) -> Result<(), granular_events::EventsError>
-where
-    E: granular_events::EventCalendar,
-{
+fn measure(engine: &mut Gas, collisions: u64) -> Result<(), granular_events::EventsError> {
     while engine.totals().collisions < collisions {
         engine.step(f64::INFINITY)?;
     }
     Ok(())
 }
-
-type Gas = EventDriven<DVec3, granular_core::Spinless, PerfectSlip>;
 
 /// Numbers the (equal) particles of `scene` at random: the worst memory order.
 fn shuffle(scene: &mut granular_scene::Scene<DVec3>) {

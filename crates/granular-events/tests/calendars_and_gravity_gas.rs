@@ -7,8 +7,7 @@ use glam::{DVec2, DVec3};
 use granular_collision::PerfectSlip;
 use granular_core::{Restitution, rng};
 use granular_events::{EventDriven, LazyHeap};
-use granular_scene::wall::AxisBox;
-use granular_scene::{Engine, Scene, SceneWall, generate, observables};
+use granular_scene::{Engine, Scene, generate, observables};
 
 #[test]
 fn lazy_heap_and_tournament_tree_agree_bit_for_bit() {
@@ -37,13 +36,7 @@ fn inelastic_gas_settles_in_a_box_under_gravity() {
     let (lo, hi) = (DVec2::ZERO, DVec2::new(40.0, 60.0));
     let mut r = rng::stream(41, 0);
     let inits = generate::random_packing(lo, hi, 0.5, 0.3, &mut r).unwrap();
-    let mut scene = Scene::<DVec2>::builder()
-        .gravity(DVec2::new(0.0, -1.0))
-        .wall(SceneWall::new(AxisBox::new(lo, hi).unwrap()))
-        .particles(inits)
-        .build()
-        .unwrap();
-    generate::maxwell_boltzmann(scene.particles_mut(), 1.0, &mut r).expect("valid temperature");
+    let scene = common::disks_in_a_box(lo, hi, inits, &mut r);
     let n = scene.particles().len();
     let energy = |s: &Scene<DVec2>| {
         let p = s.particles();

@@ -9,8 +9,7 @@ use glam::{DVec2, DVec3};
 use granular_collision::PerfectSlip;
 use granular_core::{Restitution, rng};
 use granular_events::{EventDriven, EventKind};
-use granular_scene::wall::AxisBox;
-use granular_scene::{Engine, Mass, ParryVector, ParticleInit, Scene, SceneWall, generate};
+use granular_scene::{Engine, Mass, ParryVector, ParticleInit, Scene};
 
 /// Collisions as (time bits, lower, higher particle): the partners' roles swap when a
 /// calendar breaks the tie of their shared event time the other way.
@@ -109,13 +108,7 @@ fn renumbered_polydisperse_gas_under_gravity_in_a_box_is_unchanged() {
             ParticleInit::new(c, a).mass(Mass::Given(a * a))
         })
         .collect();
-    let mut scene = Scene::<DVec2>::builder()
-        .gravity(DVec2::new(0.0, -1.0))
-        .wall(SceneWall::new(AxisBox::new(lo, hi).unwrap()))
-        .particles(inits)
-        .build()
-        .unwrap();
-    generate::maxwell_boltzmann(scene.particles_mut(), 1.0, &mut r).unwrap();
+    let scene = common::disks_in_a_box(lo, hi, inits, &mut r);
     let law = PerfectSlip::new(Restitution::new(0.9).unwrap());
     let build = |order: bool| {
         EventDriven::builder(scene.clone(), law)

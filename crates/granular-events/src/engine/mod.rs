@@ -159,7 +159,8 @@ pub struct Event {
     pub kind: EventKind,
 }
 
-/// What kind of event.
+/// What kind of event. Particles are named by their index in the scene (the user's
+/// numbering), whatever order the engine keeps them in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum EventKind {
