@@ -3,14 +3,17 @@
 //! Particles fly ballistically (free flight, or parabolas under uniform gravity) between
 //! instantaneous binary collisions, processed one at a time in time order.
 //!
-//! **One event per particle.** Each particle holds the earliest event it knows of: a
-//! collision with a neighbour, a wall impact, leaving its cell, or a re-check requested by
-//! an iterative wall query. The [`EventCalendar`] orders the particles by that time. After a
-//! particle's trajectory changes, its events are predicted again against every particle in
-//! the adjacent cells; a pair time earlier than the partner's own event replaces that too.
-//! Hence every particle's event is never later than its true next event, and an event whose
-//! partner collided since the prediction (its collision counter moved) is stale: the
-//! particle is simply predicted again.
+//! **Two events per particle.** Each particle holds the two earliest events it knows of
+//! (collisions with neighbours, wall impacts, re-checks requested by iterative wall
+//! queries) and when it leaves its cell; every candidate it does not hold comes no earlier
+//! than the second. The [`EventCalendar`] orders the particles by their earliest time.
+//! After a particle's trajectory changes, its events are predicted again against every
+//! particle in the adjacent cells, and each pair time earlier than the partner's *second*
+//! event is recorded by the partner too. Hence every particle's first event is never later
+//! than its true next event. An event whose partner collided since the prediction (its
+//! collision counter moved) is stale: the particle falls back on its second event — every
+//! other candidate is later — or, if that is only a bound (a re-check, or the horizon left
+//! by an earlier fall-back), is predicted again.
 //!
 //! **Delayed states.** A particle's position and velocity are stored at its own time and
 //! advanced only when it takes part in an event (and when `advance_to` returns, so the
@@ -80,21 +83,25 @@ struct Crossing {
     dir: i8,
 }
 
-/// A particle's pending predictions, its [`Slot`] and its [`Crossing`], and its own
-/// collision counter, packed into one 32-byte record: an event reads all three, and one
-/// cache line instead of two per particle (separate arrays of the two predictions cost
-/// ≈ 1.4 lines; the counter in an array of its own one more miss per partner).
+/// A particle's pending predictions, its two earliest events ([`Best`]) and its
+/// [`Crossing`], and its own collision counter, packed into one record of a cache line: an
+/// event reads all of it (separate arrays of the predictions cost ≈ 1.4 lines; the counter
+/// in an array of its own one more miss per partner).
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(32))]
+#[repr(C, align(64))]
 struct Agenda {
     time: f64,
     cross_time: f64,
+    second_time: f64,
     partner: u32,
     count: u32,
+    second_partner: u32,
+    second_count: u32,
     /// The low 32 bits of the particle's collision count, which date predictions (a
     /// prediction whose partner's counter moved is stale).
     own: u32,
     kind: Kind,
+    second_kind: Kind,
     axis: u8,
     dir: i8,
 }
@@ -103,10 +110,14 @@ impl Agenda {
     const NONE: Self = Self {
         time: f64::INFINITY,
         cross_time: f64::INFINITY,
+        second_time: f64::INFINITY,
         partner: 0,
         count: 0,
+        second_partner: 0,
+        second_count: 0,
         own: 0,
         kind: Kind::None,
+        second_kind: Kind::None,
         axis: 0,
         dir: 0,
     };
@@ -124,6 +135,31 @@ impl Agenda {
     #[inline]
     fn set_slot(&mut self, s: Slot) {
         (self.time, self.partner, self.count, self.kind) = (s.time, s.partner, s.count, s.kind);
+    }
+
+    #[inline]
+    fn best(&self) -> Best {
+        Best {
+            first: self.slot(),
+            second: Slot {
+                time: self.second_time,
+                partner: self.second_partner,
+                count: self.second_count,
+                kind: self.second_kind,
+            },
+        }
+    }
+
+    #[inline]
+    fn set_best(&mut self, b: Best) {
+        self.set_slot(b.first);
+        let s = b.second;
+        (
+            self.second_time,
+            self.second_partner,
+            self.second_count,
+            self.second_kind,
+        ) = (s.time, s.partner, s.count, s.kind);
     }
 
     #[inline]
@@ -148,6 +184,67 @@ impl Slot {
         count: 0,
         kind: Kind::None,
     };
+
+    /// Nothing known beyond `time`.
+    const fn horizon(time: f64) -> Self {
+        Self {
+            time,
+            partner: 0,
+            count: 0,
+            kind: Kind::None,
+        }
+    }
+}
+
+/// A particle's two earliest predicted events. Every candidate event of the particle that
+/// is not one of them comes no earlier than the second's time (a `None` second is only
+/// that bound), so when the first turns out stale the second is the next event to wait
+/// for, without a new scan.
+#[derive(Debug, Clone, Copy)]
+struct Best {
+    first: Slot,
+    second: Slot,
+}
+
+impl Best {
+    const NONE: Self = Self {
+        first: Slot::NONE,
+        second: Slot::NONE,
+    };
+
+    /// Records candidate `s` if it is among the two earliest. Beyond a re-check nothing is
+    /// known, so it caps the second.
+    #[inline]
+    fn offer(&mut self, s: Slot) {
+        // The same pair predicted from its other side (roundoff apart): one candidate, at
+        // the earlier of the two times, whichever side came first.
+        let same = |x: &Slot| x.kind == Kind::Pair && x.partner == s.partner && x.count == s.count;
+        if s.kind == Kind::Pair && same(&self.first) {
+            self.first.time = self.first.time.min(s.time);
+            return;
+        }
+        if s.kind == Kind::Pair && same(&self.second) {
+            if s.time < self.second.time {
+                self.second.time = s.time;
+                if s.time < self.first.time {
+                    core::mem::swap(&mut self.first, &mut self.second);
+                }
+            }
+            return;
+        }
+        if s.time < self.second.time {
+            if s.time < self.first.time {
+                self.second = if s.kind == Kind::Recheck {
+                    Slot::horizon(s.time)
+                } else {
+                    self.first
+                };
+                self.first = s;
+            } else {
+                self.second = s;
+            }
+        }
+    }
 }
 
 /// An event the engine processed (see [`EventDriven::step`]).
@@ -803,15 +900,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
 
     /// Predicts particle `i`'s collisions and wall events: against all neighbours, or —
     /// after a step along `layer = (axis, dir)` — only against the newly adjacent layer,
-    /// keeping the still valid earlier prediction.
+    /// keeping the still valid earlier predictions.
     fn predict_events(&mut self, i: usize, layer: Option<(usize, i32)>) {
         let layer = layer.filter(|&(axis, _)| self.cells.layers_distinct(axis));
         let now = self.time;
         let me = self.state[i];
         let g_i = self.accel(i);
         let mut best = match layer {
-            Some(_) => self.agenda[i].slot(),
-            None => Slot::NONE,
+            Some(_) => self.agenda[i].best(),
+            None => Best::NONE,
         };
         let resting_any = !self.resting.is_empty();
         let only = match layer {
@@ -837,13 +934,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         if resting_any {
             best = self.predict_resting_pairs(i, best);
         }
-        if layer.is_some() && best.kind != Kind::Recheck {
+        if layer.is_some() && best.first.kind != Kind::Recheck {
             // Walls do not change when a particle changes cell.
-            self.set_slot(i, best);
+            self.set_best(i, best);
             return;
         }
         if self.walls.is_empty() {
-            self.set_slot(i, best);
+            self.set_best(i, best);
             return;
         }
         let a_i = self.radius_of(i);
@@ -859,33 +956,28 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             if floor.length_squared() > 0.0 && resting_on(wall, floor, me.pos, a_i, now) {
                 continue;
             }
-            let horizon = best.time.min(now + self.lookahead);
+            let horizon = best.second.time.min(now + self.lookahead);
             match wall.time_of_impact(&flight, horizon) {
-                Impact::At(t) if t < best.time => {
-                    best = Slot {
-                        time: t.max(now),
-                        partner: w as u32,
-                        count: 0,
-                        kind: Kind::Wall,
-                    };
-                }
-                Impact::NoneBefore(t) if t < best.time => {
-                    best = Slot {
-                        time: t.max(now),
-                        partner: 0,
-                        count: 0,
-                        kind: Kind::Recheck,
-                    };
-                }
-                _ => {}
+                Impact::At(t) => best.offer(Slot {
+                    time: t.max(now),
+                    partner: w as u32,
+                    count: 0,
+                    kind: Kind::Wall,
+                }),
+                Impact::NoneBefore(t) => best.offer(Slot {
+                    time: t.max(now),
+                    partner: 0,
+                    count: 0,
+                    kind: Kind::Recheck,
+                }),
             }
         }
-        self.set_slot(i, best);
+        self.set_best(i, best);
     }
 
     /// Pair predictions of particle `i` (at the current time) against `near`, starting from
-    /// its best event so far; offers each pair time to the partner when it is earlier than
-    /// the partner's own event. `GRAVITY`: states are parabolas; `WRAP`: the stencil
+    /// its best events so far; offers each pair time to the partner when it is earlier than
+    /// the partner's second event. `GRAVITY`: states are parabolas; `WRAP`: the stencil
     /// crossed a periodic edge, separations need the minimum image. (Spilled members of
     /// crowded cells come with both on, which is correct, only slower.)
     ///
@@ -898,8 +990,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         i: usize,
         near: &[u32],
         touching: &mut Vec<(u32, Quadratic)>,
-        mut best: Slot,
-    ) -> Slot {
+        mut best: Best,
+    ) -> Best {
         let now = self.time;
         let me = self.state[i];
         let resting_any = !self.resting.is_empty();
@@ -949,34 +1041,39 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 continue;
             }
             let t = now + q.root();
-            if t < best.time {
-                best = Slot {
-                    time: t,
-                    partner: j as u32,
-                    count: agenda[j].own,
-                    kind: Kind::Pair,
-                };
-            }
+            best.offer(Slot {
+                time: t,
+                partner: j as u32,
+                count: agenda[j].own,
+                kind: Kind::Pair,
+            });
+            // `event` is the partner's second time: below it the pair time is news.
             if t < state[j].event {
-                agenda[j].set_slot(Slot {
+                let mut theirs = agenda[j].best();
+                let first = theirs.first.time;
+                theirs.offer(Slot {
                     time: t,
                     partner: i as u32,
                     count: count_i,
                     kind: Kind::Pair,
                 });
-                state[j].event = t;
-                queue.set(j, t.min(agenda[j].cross_time));
+                agenda[j].set_best(theirs);
+                state[j].event = theirs.second.time;
+                if t < first {
+                    queue.set(j, t.min(agenda[j].cross_time));
+                }
             }
         }
         best
     }
 
-    /// Makes `slot` particle `i`'s predicted event and files it in the calendar.
+    /// Makes `best` particle `i`'s predicted events and files the first in the calendar.
     #[inline]
-    fn set_slot(&mut self, i: usize, slot: Slot) {
-        self.agenda[i].set_slot(slot);
-        self.state[i].event = slot.time;
-        self.queue.set(i, slot.time.min(self.agenda[i].cross_time));
+    fn set_best(&mut self, i: usize, best: Best) {
+        self.agenda[i].set_best(best);
+        self.state[i].event = best.second.time;
+        self.queue
+            .set(i, best.first.time.min(self.agenda[i].cross_time));
     }
 
     /// Advances all particles to the current time and copies them into the scene.
@@ -1022,8 +1119,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             return Ok(EventKind::CellCrossing { particle: i });
         }
         Ok(match slot.kind {
+            Kind::None if slot.time == f64::INFINITY => {
+                self.set_best(i, Best::NONE);
+                EventKind::Recheck { particle: i }
+            }
             Kind::None => {
-                self.set_slot(i, Slot::NONE);
+                // The horizon of what was known: predict again.
+                self.bring(i);
+                self.predict_events(i, None);
                 EventKind::Recheck { particle: i }
             }
             Kind::Pair => {
@@ -1033,8 +1136,20 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                     EventKind::Collision { i, j }
                 } else {
                     self.run.stale += 1;
-                    self.bring(i);
-                    self.predict_events(i, None);
+                    let second = self.agenda[i].best().second;
+                    if matches!(second.kind, Kind::Pair | Kind::Wall) {
+                        // Every other candidate comes later than the second: it is next.
+                        self.set_best(
+                            i,
+                            Best {
+                                first: second,
+                                second: Slot::horizon(second.time),
+                            },
+                        );
+                    } else {
+                        self.bring(i);
+                        self.predict_events(i, None);
+                    }
                     EventKind::Stale { particle: i }
                 }
             }

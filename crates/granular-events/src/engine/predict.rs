@@ -4,7 +4,7 @@ use granular_core::Vector;
 use granular_scene::wall::first_downward_root;
 
 /// A particle's state at its own time `t` (delayed states: it is advanced only when it
-/// takes part in an event), and the time of its predicted collision. Aligned to a cache
+/// takes part in an event), and the time of its second predicted event. Aligned to a cache
 /// line: a neighbour scan reads exactly one line per neighbour in 3D, and finds there all
 /// it needs to decide whether a pair time is news to the neighbour.
 #[derive(Debug, Clone, Copy)]
@@ -13,7 +13,8 @@ pub(crate) struct State<V> {
     pub pos: V,
     pub vel: V,
     pub t: f64,
-    /// Time of the particle's predicted collision or wall event (a copy of its slot's).
+    /// Time of the particle's second predicted event (a copy of its agenda's): a pair time
+    /// below it is news to the particle.
     pub event: f64,
 }
 

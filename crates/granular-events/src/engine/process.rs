@@ -6,7 +6,7 @@ use granular_core::{Spin, UnitVector, Vector};
 use granular_scene::wall::{Impact, conservative_advancement};
 use granular_scene::{ParryVector, Wall};
 
-use super::{EventDriven, Kind, Slot};
+use super::{Best, EventDriven, Kind, Slot};
 use crate::calendar::EventCalendar;
 use crate::collapse::CollapsePolicy;
 use crate::error::{CollapseReason, EventsError};
@@ -240,7 +240,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// Pair times where a partner rests (their relative acceleration is the normal part of
     /// gravity, so the contact condition is a quartic): conservative advancement on the
     /// exact gap, up to the current best time or the look-ahead (then a re-check).
-    pub(super) fn predict_resting_pairs(&mut self, i: usize, mut best: Slot) -> Slot {
+    pub(super) fn predict_resting_pairs(&mut self, i: usize, mut best: Best) -> Best {
         let now = self.time;
         let mut partners = Vec::new();
         self.cells.for_each_neighbour(i, |j| {
@@ -258,7 +258,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 let (pj, vj) = sj.at(t, gj, true);
                 (images.nearest(pi - pj), vi - vj)
             };
-            let horizon = best.time.min(now + self.lookahead);
+            let horizon = best.second.time.min(now + self.lookahead);
             let impact = conservative_advancement(
                 now,
                 horizon,
@@ -271,23 +271,18 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 |t, t_end| rel(t).1.length().max(rel(t_end).1.length()),
             );
             match impact {
-                Impact::At(t) if t < best.time => {
-                    best = Slot {
-                        time: t,
-                        partner: j as u32,
-                        count: self.agenda[j].own,
-                        kind: Kind::Pair,
-                    };
-                }
-                Impact::NoneBefore(t) if t < best.time => {
-                    best = Slot {
-                        time: t,
-                        partner: 0,
-                        count: 0,
-                        kind: Kind::Recheck,
-                    };
-                }
-                _ => {}
+                Impact::At(t) => best.offer(Slot {
+                    time: t,
+                    partner: j as u32,
+                    count: self.agenda[j].own,
+                    kind: Kind::Pair,
+                }),
+                Impact::NoneBefore(t) => best.offer(Slot {
+                    time: t,
+                    partner: 0,
+                    count: 0,
+                    kind: Kind::Recheck,
+                }),
             }
         }
         best

@@ -74,6 +74,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             if a.kind == Kind::Pair {
                 a.partner = new_index[a.partner as usize];
             }
+            if a.second_kind == Kind::Pair {
+                a.second_partner = new_index[a.second_partner as usize];
+            }
         }
         for r in &mut self.rank {
             *r = new_index[*r as usize];
