@@ -3,14 +3,17 @@
 //! Particles fly ballistically (free flight, or parabolas under uniform gravity) between
 //! instantaneous binary collisions, processed one at a time in time order.
 //!
-//! **One event per particle.** Each particle holds the earliest event it knows of: a
-//! collision with a neighbour, a wall impact, leaving its cell, or a re-check requested by
-//! an iterative wall query. The [`EventCalendar`] orders the particles by that time. After a
-//! particle's trajectory changes, its events are predicted again against every particle in
-//! the adjacent cells; a pair time earlier than the partner's own event replaces that too.
-//! Hence every particle's event is never later than its true next event, and an event whose
-//! partner collided since the prediction (its collision counter moved) is stale: the
-//! particle is simply predicted again.
+//! **Two events per particle.** Each particle holds the two earliest events it knows of
+//! (collisions with neighbours, wall impacts, re-checks requested by iterative wall
+//! queries) and when it leaves its cell; every candidate it does not hold comes no earlier
+//! than the second. The [`EventCalendar`] orders the particles by their earliest time.
+//! After a particle's trajectory changes, its events are predicted again against every
+//! particle in the adjacent cells, and each pair time earlier than the partner's *second*
+//! event is recorded by the partner too. Hence every particle's first event is never later
+//! than its true next event. An event whose partner collided since the prediction (its
+//! collision counter moved) is stale: the particle falls back on its second event — every
+//! other candidate is later — or, if that is only a bound (a re-check, or the horizon left
+//! by an earlier fall-back), is predicted again.
 //!
 //! **Delayed states.** A particle's position and velocity are stored at its own time and
 //! advanced only when it takes part in an event (and when `advance_to` returns, so the
@@ -22,6 +25,7 @@
 
 mod predict;
 mod process;
+mod renumber;
 
 use std::time::Instant;
 
@@ -45,6 +49,10 @@ pub(crate) use predict::{Images, Quadratic, State, exit_time};
 /// approaching collides at once, so an overlap never grows beyond a few ulp of the
 /// coordinates (docs/theory.md; checked to 1e-9 σ by the dense-gas tests).
 pub const START_TOLERANCE: f64 = 1e-9;
+
+/// Default collisions per particle between two renumberings of the particles in cell
+/// order ([`EngineBuilder::renumber_every`]).
+pub const DEFAULT_RENUMBER_EVERY: f64 = 10.0;
 
 /// What a particle's next event is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -75,17 +83,25 @@ struct Crossing {
     dir: i8,
 }
 
-/// A particle's pending predictions, its [`Slot`] and its [`Crossing`], packed into one
-/// 32-byte record: an event reads both, and one cache line instead of two per particle
-/// (separate arrays of the two cost ≈ 1.4 lines).
+/// A particle's pending predictions, its two earliest events ([`Best`]) and its
+/// [`Crossing`], and its own collision counter, packed into one record of a cache line: an
+/// event reads all of it (separate arrays of the predictions cost ≈ 1.4 lines; the counter
+/// in an array of its own one more miss per partner).
 #[derive(Debug, Clone, Copy)]
-#[repr(C, align(32))]
+#[repr(C, align(64))]
 struct Agenda {
     time: f64,
     cross_time: f64,
+    second_time: f64,
     partner: u32,
     count: u32,
+    second_partner: u32,
+    second_count: u32,
+    /// The low 32 bits of the particle's collision count, which date predictions (a
+    /// prediction whose partner's counter moved is stale).
+    own: u32,
     kind: Kind,
+    second_kind: Kind,
     axis: u8,
     dir: i8,
 }
@@ -94,9 +110,14 @@ impl Agenda {
     const NONE: Self = Self {
         time: f64::INFINITY,
         cross_time: f64::INFINITY,
+        second_time: f64::INFINITY,
         partner: 0,
         count: 0,
+        second_partner: 0,
+        second_count: 0,
+        own: 0,
         kind: Kind::None,
+        second_kind: Kind::None,
         axis: 0,
         dir: 0,
     };
@@ -114,6 +135,31 @@ impl Agenda {
     #[inline]
     fn set_slot(&mut self, s: Slot) {
         (self.time, self.partner, self.count, self.kind) = (s.time, s.partner, s.count, s.kind);
+    }
+
+    #[inline]
+    fn best(&self) -> Best {
+        Best {
+            first: self.slot(),
+            second: Slot {
+                time: self.second_time,
+                partner: self.second_partner,
+                count: self.second_count,
+                kind: self.second_kind,
+            },
+        }
+    }
+
+    #[inline]
+    fn set_best(&mut self, b: Best) {
+        self.set_slot(b.first);
+        let s = b.second;
+        (
+            self.second_time,
+            self.second_partner,
+            self.second_count,
+            self.second_kind,
+        ) = (s.time, s.partner, s.count, s.kind);
     }
 
     #[inline]
@@ -138,6 +184,67 @@ impl Slot {
         count: 0,
         kind: Kind::None,
     };
+
+    /// Nothing known beyond `time`.
+    const fn horizon(time: f64) -> Self {
+        Self {
+            time,
+            partner: 0,
+            count: 0,
+            kind: Kind::None,
+        }
+    }
+}
+
+/// A particle's two earliest predicted events. Every candidate event of the particle that
+/// is not one of them comes no earlier than the second's time (a `None` second is only
+/// that bound), so when the first turns out stale the second is the next event to wait
+/// for, without a new scan.
+#[derive(Debug, Clone, Copy)]
+struct Best {
+    first: Slot,
+    second: Slot,
+}
+
+impl Best {
+    const NONE: Self = Self {
+        first: Slot::NONE,
+        second: Slot::NONE,
+    };
+
+    /// Records candidate `s` if it is among the two earliest. Beyond a re-check nothing is
+    /// known, so it caps the second.
+    #[inline]
+    fn offer(&mut self, s: Slot) {
+        // The same pair predicted from its other side (roundoff apart): one candidate, at
+        // the earlier of the two times, whichever side came first.
+        let same = |x: &Slot| x.kind == Kind::Pair && x.partner == s.partner && x.count == s.count;
+        if s.kind == Kind::Pair && same(&self.first) {
+            self.first.time = self.first.time.min(s.time);
+            return;
+        }
+        if s.kind == Kind::Pair && same(&self.second) {
+            if s.time < self.second.time {
+                self.second.time = s.time;
+                if s.time < self.first.time {
+                    core::mem::swap(&mut self.first, &mut self.second);
+                }
+            }
+            return;
+        }
+        if s.time < self.second.time {
+            if s.time < self.first.time {
+                self.second = if s.kind == Kind::Recheck {
+                    Slot::horizon(s.time)
+                } else {
+                    self.first
+                };
+                self.first = s;
+            } else {
+                self.second = s;
+            }
+        }
+    }
 }
 
 /// An event the engine processed (see [`EventDriven::step`]).
@@ -149,7 +256,8 @@ pub struct Event {
     pub kind: EventKind,
 }
 
-/// What kind of event.
+/// What kind of event. Particles are named by their index in the scene (the user's
+/// numbering), whatever order the engine keeps them in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
 pub enum EventKind {
@@ -214,6 +322,8 @@ pub struct EngineBuilder<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     tc: Option<f64>,
     elastic_below: Option<f64>,
     lookahead: Option<f64>,
+    spatial_order: bool,
+    renumber_every: f64,
     _calendar: core::marker::PhantomData<Q>,
 }
 
@@ -230,6 +340,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>> EventDriven<V, S, L> {
             tc: None,
             elastic_below: None,
             lookahead: None,
+            spatial_order: true,
+            renumber_every: DEFAULT_RENUMBER_EVERY,
             _calendar: core::marker::PhantomData,
         }
     }
@@ -281,6 +393,28 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         self
     }
 
+    /// Whether the engine numbers its particles internally in cell order (default `true`):
+    /// at the start and again every [`renumber_every`](Self::renumber_every) collisions per
+    /// particle as they diffuse, so that neighbours in space stay neighbours in memory. The
+    /// scene, [`EventDriven::collisions_of`], events and errors keep the user's numbering
+    /// either way. Renumbering moves records only, never a state, so the trajectories are
+    /// the same bit for bit except for the order of events at equal times.
+    #[must_use]
+    pub fn spatial_order(mut self, on: bool) -> Self {
+        self.spatial_order = on;
+        self
+    }
+
+    /// Collisions per particle between two renumberings in cell order (default
+    /// [`DEFAULT_RENUMBER_EVERY`]; `f64::INFINITY`: only at the start). Each renumbering
+    /// costs O(N) moves of records, about as much as a few hundredths of a collision per
+    /// particle.
+    #[must_use]
+    pub fn renumber_every(mut self, collisions_per_particle: f64) -> Self {
+        self.renumber_every = collisions_per_particle;
+        self
+    }
+
     /// Uses calendar `Q2` (e.g. [`LazyHeap`](crate::LazyHeap)) in place of the default
     /// [`TournamentTree`].
     #[must_use]
@@ -294,6 +428,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             tc: self.tc,
             elastic_below: self.elastic_below,
             lookahead: self.lookahead,
+            spatial_order: self.spatial_order,
+            renumber_every: self.renumber_every,
             _calendar: core::marker::PhantomData,
         }
     }
@@ -316,6 +452,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             .elastic_below
             .map(|v| positive("threshold speed", v))
             .transpose()?;
+        let renumber_every = if self.renumber_every.is_infinite() && self.renumber_every > 0.0 {
+            f64::INFINITY
+        } else {
+            positive(
+                "collisions per particle between renumberings",
+                self.renumber_every,
+            )?
+        };
         if scene.boundaries().lees_edwards.is_some() {
             return Err(EventsError::Unsupported(
                 "Lees–Edwards boundaries are not simulated by the event-driven engine".into(),
@@ -366,10 +510,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             half: length * 0.5,
         };
         check_start(&scene, &cells, &images)?;
-        // Internally the particles are numbered cell by cell, so the neighbours an event
-        // scans lie in a few runs of memory rather than all over it.
+        // Internally the particles are numbered cell by cell (unless told otherwise), so the
+        // neighbours an event scans lie in a few runs of memory rather than all over it.
         let mut order: Vec<u32> = (0..n as u32).collect();
-        order.sort_by_key(|&i| cells.index(cells.coords[i as usize]));
+        if self.spatial_order {
+            order.sort_by_key(|&i| cells.index(cells.places[i as usize].cell));
+        }
         let mut rank = vec![0u32; n];
         for (k, &i) in order.iter().enumerate() {
             rank[i as usize] = k as u32;
@@ -387,32 +533,39 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         let positions: Vec<V> = state.iter().map(|s| s.pos).collect();
         cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
         cells.fill(&positions);
+        for (place, &user) in cells.places.iter_mut().zip(&order) {
+            place.label = user;
+        }
         let gravity = scene.gravity().unwrap_or(V::ZERO);
         let lookahead = self.lookahead.map_or_else(
             || default_lookahead(&scene, d_max),
             |t| positive("wall look-ahead", t).map_err(EventsError::from),
         )?;
         let inv_mass = permute(p.inv_masses());
+        let radius = permute(p.radii());
         let kinetic = state
             .iter()
             .zip(&inv_mass)
             .filter(|(_, w)| **w > 0.0)
             .map(|(s, w)| 0.5 * s.vel.length_squared() / w)
             .sum();
-        let mut engine = EventDriven {
-            radius: permute(p.radii()),
-            uniform_radius: p
-                .radii()
+        let same = |column: &[f64]| {
+            column
                 .first()
-                .filter(|&&a| p.radii().iter().all(|&b| b.to_bits() == a.to_bits()))
-                .map(|&a| 2.0 * a),
+                .copied()
+                .filter(|&a| column.iter().all(|&b| b.to_bits() == a.to_bits()))
+        };
+        let uniform_body = same(&inv_mass).zip(same(&radius));
+        let mut engine = EventDriven {
+            uniform_body,
+            uniform_radius: same(&radius).map(|a| 2.0 * a),
+            radius,
             inv_mass,
             inv_inertia: order
                 .iter()
                 .map(|&i| p.inv_inertias()[i as usize])
                 .collect(),
             omega: order.iter().map(|&i| p.omegas()[i as usize]).collect(),
-            order,
             rank,
             walls: scene.walls().to_vec(),
             scene,
@@ -439,6 +592,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             stalled: 0,
             totals: Stats::default(),
             run: Stats::default(),
+            renumber_after: if self.spatial_order && renumber_every.is_finite() {
+                // At least one collision between renumberings.
+                ((renumber_every * n as f64).ceil() as u64).max(1)
+            } else {
+                u64::MAX
+            },
+            since_renumbered: 0,
         };
         for i in 0..n {
             engine.predict(i);
@@ -553,16 +713,16 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     radius: Vec<f64>,
     /// The contact distance 2a when all radii are equal (saves a load per neighbour).
     uniform_radius: Option<f64>,
+    /// Inverse mass and radius when all particles have the same.
+    uniform_body: Option<(f64, f64)>,
     inv_mass: Vec<f64>,
     inv_inertia: Vec<S::InvInertia>,
     omega: Vec<S::Omega<V>>,
     walls: Vec<SceneWall<V>>,
-    /// Scene index of each internal particle (internal order is by cell).
-    order: Vec<u32>,
-    /// Internal index of each scene particle.
+    /// Internal index of each scene particle (the scene index of an internal particle is
+    /// the label of its place in `cells`).
     rank: Vec<u32>,
-    /// Collisions of each particle; its low 32 bits are the counter that dates predictions
-    /// (a prediction whose partner's counter moved is stale).
+    /// Collisions of each particle (its low 32 bits also in [`Agenda::own`]).
     collisions_of: Vec<u64>,
     agenda: Vec<Agenda>,
     queue: Q,
@@ -584,6 +744,11 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     stalled: u64,
     totals: Stats,
     run: Stats,
+    /// Particle–particle collisions between two renumberings in cell order (`u64::MAX`:
+    /// never).
+    renumber_after: u64,
+    /// Particle–particle collisions since the last renumbering.
+    since_renumbered: u64,
 }
 
 impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriven<V, S, L, Q> {
@@ -669,10 +834,27 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
     }
 
+    /// The scene's index of internal particle `i`.
+    #[inline]
+    fn user(&self, i: usize) -> usize {
+        self.cells.places[i].label as usize
+    }
+
+    /// Radius of particle `i` (no load when all radii are equal).
+    #[inline]
+    fn radius_of(&self, i: usize) -> f64 {
+        self.uniform_radius
+            .map_or_else(|| self.radius[i], |d| 0.5 * d)
+    }
+
     fn body(&self, i: usize) -> Body<V, S> {
+        // Equal particles (the common case): two loads fewer per partner of a collision.
+        let (inv_mass, radius) = self
+            .uniform_body
+            .unwrap_or_else(|| (self.inv_mass[i], self.radius[i]));
         Body {
-            inv_mass: self.inv_mass[i],
-            radius: self.radius[i],
+            inv_mass,
+            radius,
             inv_inertia: self.inv_inertia[i],
             velocity: self.state[i].vel,
             omega: self.omega[i],
@@ -718,15 +900,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
 
     /// Predicts particle `i`'s collisions and wall events: against all neighbours, or —
     /// after a step along `layer = (axis, dir)` — only against the newly adjacent layer,
-    /// keeping the still valid earlier prediction.
+    /// keeping the still valid earlier predictions.
     fn predict_events(&mut self, i: usize, layer: Option<(usize, i32)>) {
         let layer = layer.filter(|&(axis, _)| self.cells.layers_distinct(axis));
         let now = self.time;
         let me = self.state[i];
         let g_i = self.accel(i);
         let mut best = match layer {
-            Some(_) => self.agenda[i].slot(),
-            None => Slot::NONE,
+            Some(_) => self.agenda[i].best(),
+            None => Best::NONE,
         };
         let resting_any = !self.resting.is_empty();
         let only = match layer {
@@ -752,16 +934,16 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         if resting_any {
             best = self.predict_resting_pairs(i, best);
         }
-        if layer.is_some() && best.kind != Kind::Recheck {
+        if layer.is_some() && best.first.kind != Kind::Recheck {
             // Walls do not change when a particle changes cell.
-            self.set_slot(i, best);
+            self.set_best(i, best);
             return;
         }
         if self.walls.is_empty() {
-            self.set_slot(i, best);
+            self.set_best(i, best);
             return;
         }
-        let a_i = self.radius[i];
+        let a_i = self.radius_of(i);
         let flight = Flight {
             t0: now,
             position: me.pos,
@@ -774,33 +956,28 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             if floor.length_squared() > 0.0 && resting_on(wall, floor, me.pos, a_i, now) {
                 continue;
             }
-            let horizon = best.time.min(now + self.lookahead);
+            let horizon = best.second.time.min(now + self.lookahead);
             match wall.time_of_impact(&flight, horizon) {
-                Impact::At(t) if t < best.time => {
-                    best = Slot {
-                        time: t.max(now),
-                        partner: w as u32,
-                        count: 0,
-                        kind: Kind::Wall,
-                    };
-                }
-                Impact::NoneBefore(t) if t < best.time => {
-                    best = Slot {
-                        time: t.max(now),
-                        partner: 0,
-                        count: 0,
-                        kind: Kind::Recheck,
-                    };
-                }
-                _ => {}
+                Impact::At(t) => best.offer(Slot {
+                    time: t.max(now),
+                    partner: w as u32,
+                    count: 0,
+                    kind: Kind::Wall,
+                }),
+                Impact::NoneBefore(t) => best.offer(Slot {
+                    time: t.max(now),
+                    partner: 0,
+                    count: 0,
+                    kind: Kind::Recheck,
+                }),
             }
         }
-        self.set_slot(i, best);
+        self.set_best(i, best);
     }
 
     /// Pair predictions of particle `i` (at the current time) against `near`, starting from
-    /// its best event so far; offers each pair time to the partner when it is earlier than
-    /// the partner's own event. `GRAVITY`: states are parabolas; `WRAP`: the stencil
+    /// its best events so far; offers each pair time to the partner when it is earlier than
+    /// the partner's second event. `GRAVITY`: states are parabolas; `WRAP`: the stencil
     /// crossed a periodic edge, separations need the minimum image. (Spilled members of
     /// crowded cells come with both on, which is correct, only slower.)
     ///
@@ -813,12 +990,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         i: usize,
         near: &[u32],
         touching: &mut Vec<(u32, Quadratic)>,
-        mut best: Slot,
-    ) -> Slot {
+        mut best: Best,
+    ) -> Best {
         let now = self.time;
         let me = self.state[i];
         let resting_any = !self.resting.is_empty();
-        let count_i = self.collisions_of[i] as u32;
+        let count_i = self.agenda[i].own;
         // Equal radii (the common case): no load of radii at all.
         let a_i = if self.uniform_radius.is_some() {
             0.0
@@ -831,7 +1008,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             queue,
             images,
             radius,
-            collisions_of,
             resting,
             gravity,
             uniform_radius,
@@ -865,34 +1041,39 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 continue;
             }
             let t = now + q.root();
-            if t < best.time {
-                best = Slot {
-                    time: t,
-                    partner: j as u32,
-                    count: collisions_of[j] as u32,
-                    kind: Kind::Pair,
-                };
-            }
+            best.offer(Slot {
+                time: t,
+                partner: j as u32,
+                count: agenda[j].own,
+                kind: Kind::Pair,
+            });
+            // `event` is the partner's second time: below it the pair time is news.
             if t < state[j].event {
-                agenda[j].set_slot(Slot {
+                let mut theirs = agenda[j].best();
+                let first = theirs.first.time;
+                theirs.offer(Slot {
                     time: t,
                     partner: i as u32,
                     count: count_i,
                     kind: Kind::Pair,
                 });
-                state[j].event = t;
-                queue.set(j, t.min(agenda[j].cross_time));
+                agenda[j].set_best(theirs);
+                state[j].event = theirs.second.time;
+                if t < first {
+                    queue.set(j, t.min(agenda[j].cross_time));
+                }
             }
         }
         best
     }
 
-    /// Makes `slot` particle `i`'s predicted event and files it in the calendar.
+    /// Makes `best` particle `i`'s predicted events and files the first in the calendar.
     #[inline]
-    fn set_slot(&mut self, i: usize, slot: Slot) {
-        self.agenda[i].set_slot(slot);
-        self.state[i].event = slot.time;
-        self.queue.set(i, slot.time.min(self.agenda[i].cross_time));
+    fn set_best(&mut self, i: usize, best: Best) {
+        self.agenda[i].set_best(best);
+        self.state[i].event = best.second.time;
+        self.queue
+            .set(i, best.first.time.min(self.agenda[i].cross_time));
     }
 
     /// Advances all particles to the current time and copies them into the scene.
@@ -904,7 +1085,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let bounds = *self.scene.boundaries();
         let p = self.scene.particles_mut();
         let (pos, vel) = p.kinematics_mut();
-        for (s, &i) in self.state.iter().zip(&self.order) {
+        for (s, place) in self.state.iter().zip(&self.cells.places) {
+            let i = place.label;
             let (x, v) = (&mut pos[i as usize], &mut vel[i as usize]);
             *x = s.pos;
             *v = s.vel;
@@ -913,8 +1095,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
         if S::ROTATES {
             let omegas = p.omegas_mut();
-            for (w, &i) in self.omega.iter().zip(&self.order) {
-                omegas[i as usize] = *w;
+            for (w, place) in self.omega.iter().zip(&self.cells.places) {
+                omegas[place.label as usize] = *w;
             }
         }
     }
@@ -937,19 +1119,37 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             return Ok(EventKind::CellCrossing { particle: i });
         }
         Ok(match slot.kind {
+            Kind::None if slot.time == f64::INFINITY => {
+                self.set_best(i, Best::NONE);
+                EventKind::Recheck { particle: i }
+            }
             Kind::None => {
-                self.set_slot(i, Slot::NONE);
+                // The horizon of what was known: predict again.
+                self.bring(i);
+                self.predict_events(i, None);
                 EventKind::Recheck { particle: i }
             }
             Kind::Pair => {
                 let j = slot.partner as usize;
-                if self.collisions_of[j] as u32 == slot.count {
+                if self.agenda[j].own == slot.count {
                     self.pair_collision(i, j)?;
                     EventKind::Collision { i, j }
                 } else {
                     self.run.stale += 1;
-                    self.bring(i);
-                    self.predict_events(i, None);
+                    let second = self.agenda[i].best().second;
+                    if matches!(second.kind, Kind::Pair | Kind::Wall) {
+                        // Every other candidate comes later than the second: it is next.
+                        self.set_best(
+                            i,
+                            Best {
+                                first: second,
+                                second: Slot::horizon(second.time),
+                            },
+                        );
+                    } else {
+                        self.bring(i);
+                        self.predict_events(i, None);
+                    }
                     EventKind::Stale { particle: i }
                 }
             }
@@ -976,6 +1176,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// # Errors
     /// As [`advance_to`](Engine::advance_to).
     pub fn step(&mut self, limit: f64) -> Result<Option<Event>, EventsError> {
+        self.renumber_if_due();
         let Some((i, t)) = self.queue.earliest() else {
             return Ok(None);
         };
@@ -993,7 +1194,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.totals.absorb(&self.run);
         Ok(Some(Event {
             time: t,
-            kind: kind?,
+            kind: self.in_user_numbering(kind?),
         }))
     }
 }
@@ -1041,7 +1242,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
 
 impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriven<V, S, L, Q> {
     fn run_until(&mut self, t_end: f64) -> Result<(), EventsError> {
-        while let Some((i, t)) = self.queue.earliest() {
+        loop {
+            self.renumber_if_due();
+            let Some((i, t)) = self.queue.earliest() else {
+                break;
+            };
             if t > t_end {
                 break;
             }

@@ -6,7 +6,7 @@ use granular_core::{Spin, UnitVector, Vector};
 use granular_scene::wall::{Impact, conservative_advancement};
 use granular_scene::{ParryVector, Wall};
 
-use super::{EventDriven, Kind, Slot};
+use super::{Best, EventDriven, Kind, Slot};
 use crate::calendar::EventCalendar;
 use crate::collapse::CollapsePolicy;
 use crate::error::{CollapseReason, EventsError};
@@ -33,8 +33,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             // Coincident centres: no normal exists. Only reachable from a start overlap the
             // builder rejects, so report it as that overlap.
             return Err(EventsError::Overlap {
-                i: self.order[i] as usize,
-                j: self.order[j] as usize,
+                i: self.user(i),
+                j: self.user(j),
                 overlap: self.radius[i] + self.radius[j],
                 tolerance: 0.0,
             });
@@ -59,8 +59,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.run.virial += impulse.dot(dr);
         self.run.dissipated += dissipated;
         self.run.collisions += 1;
-        self.collisions_of[i] += 1;
-        self.collisions_of[j] += 1;
+        self.since_renumbered += 1;
+        self.count_collision(i);
+        self.count_collision(j);
         if !self.resting.is_empty() {
             self.after_hit_while_resting(i);
             self.after_hit_while_resting(j);
@@ -73,9 +74,16 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         Ok(())
     }
 
+    /// One more collision of particle `i`: its predictions dated before are stale.
+    #[inline]
+    fn count_collision(&mut self, i: usize) {
+        self.collisions_of[i] += 1;
+        self.agenda[i].own = self.collisions_of[i] as u32;
+    }
+
     pub(super) fn wall_collision(&mut self, i: usize, w: usize) -> Result<(), EventsError> {
         self.bring(i);
-        let c = self.walls[w].contact(self.state[i].pos, self.radius[i], self.time);
+        let c = self.walls[w].contact(self.state[i].pos, self.radius_of(i), self.time);
         let mut bi = self.body(i);
         let mut bw = Body::wall(c.wall_velocity);
         let ke_before = self.pair_energy(&bi, &bw);
@@ -94,7 +102,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.kinetic += self.pair_energy(&bi, &bw) - ke_before;
         self.run.dissipated += dissipated;
         self.run.wall_collisions += 1;
-        self.collisions_of[i] += 1;
+        self.count_collision(i);
         self.check_collapse(i, None, -g_n)?;
         self.predict(i);
         Ok(())
@@ -122,7 +130,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     ) -> Result<(), EventsError> {
         let now = self.time;
         let closing = speed * (now - self.tracks[i].last());
-        let scale = self.state[i].pos.abs().max_element() + self.radius[i];
+        let scale = self.state[i].pos.abs().max_element() + self.radius_of(i);
         let Some(reason) = self
             .detector
             .record(&mut self.tracks[i], now, closing, scale)
@@ -142,8 +150,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             CollapsePolicy::Rest => {
                 if !self.put_to_rest(i) {
                     return Err(EventsError::CannotRest {
-                        particle: self.order[i] as usize,
-                        partner: partner.map(|k| self.order[k] as usize),
+                        particle: self.user(i),
+                        partner: partner.map(|k| self.user(k)),
                         time: self.time,
                         reason,
                     });
@@ -160,7 +168,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         EventsError::InelasticCollapse {
             particles: core::iter::once(i)
                 .chain(partner)
-                .map(|k| self.order[k] as usize)
+                .map(|k| self.user(k))
                 .collect(),
             time: self.time,
             collisions: self.totals.all_collisions() + self.run.all_collisions(),
@@ -232,7 +240,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// Pair times where a partner rests (their relative acceleration is the normal part of
     /// gravity, so the contact condition is a quartic): conservative advancement on the
     /// exact gap, up to the current best time or the look-ahead (then a re-check).
-    pub(super) fn predict_resting_pairs(&mut self, i: usize, mut best: Slot) -> Slot {
+    pub(super) fn predict_resting_pairs(&mut self, i: usize, mut best: Best) -> Best {
         let now = self.time;
         let mut partners = Vec::new();
         self.cells.for_each_neighbour(i, |j| {
@@ -250,7 +258,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 let (pj, vj) = sj.at(t, gj, true);
                 (images.nearest(pi - pj), vi - vj)
             };
-            let horizon = best.time.min(now + self.lookahead);
+            let horizon = best.second.time.min(now + self.lookahead);
             let impact = conservative_advancement(
                 now,
                 horizon,
@@ -263,23 +271,18 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 |t, t_end| rel(t).1.length().max(rel(t_end).1.length()),
             );
             match impact {
-                Impact::At(t) if t < best.time => {
-                    best = Slot {
-                        time: t,
-                        partner: j as u32,
-                        count: self.collisions_of[j] as u32,
-                        kind: Kind::Pair,
-                    };
-                }
-                Impact::NoneBefore(t) if t < best.time => {
-                    best = Slot {
-                        time: t,
-                        partner: 0,
-                        count: 0,
-                        kind: Kind::Recheck,
-                    };
-                }
-                _ => {}
+                Impact::At(t) => best.offer(Slot {
+                    time: t,
+                    partner: j as u32,
+                    count: self.agenda[j].own,
+                    kind: Kind::Pair,
+                }),
+                Impact::NoneBefore(t) => best.offer(Slot {
+                    time: t,
+                    partner: 0,
+                    count: 0,
+                    kind: Kind::Recheck,
+                }),
             }
         }
         best
