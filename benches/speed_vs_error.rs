@@ -763,7 +763,7 @@ restitution that grows at low speed) move them; Moreau–Jean is first order in 
 steps per resolved bounce). *Settling pile*: only contact dynamics comes to rest (rigid \
 contacts, e = 0.5 absorbed by the Newton law, the floor carrying the weight to the solver \
 tolerance); the soft pile has not come to rest by the end of the run (its kinetic energy \
-still ~10⁻⁵ m̄gā per disk, and the floor force of its last step off by the remaining \
+still 10⁻⁵–10⁻⁴ m̄gā per disk, and the floor force of its last step off by the remaining \
 oscillation), and the event-driven pile under the TC \
 model keeps an elastic agitation and many collisions per unit time, so it is the most \
 expensive route to a static state; packings agree within the soft overlaps. *Dilute \
