@@ -5,7 +5,10 @@
 //! particles diffuse, the numbering decorrelates from their positions and every neighbour
 //! becomes a separate trip to memory. So every
 //! [`DEFAULT_RENUMBER_EVERY`](super::DEFAULT_RENUMBER_EVERY) collisions per particle (by
-//! default) the engine numbers them in cell order again.
+//! default) the engine numbers them in cell order again. Measured (docs/performance.md,
+//! § granular-events), the gain is within the noise: a neighbour's state is a whole cache
+//! line whatever the numbering. It is kept so that neither a long run nor a scene numbered
+//! at random can drift into the worst order, at +0.2 % instructions.
 //!
 //! Nothing is predicted again and no state is advanced: each state carries its own time,
 //! so the records (states, predictions, counters, detector histories, cell places with the
