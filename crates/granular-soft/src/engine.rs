@@ -8,7 +8,7 @@ use crate::error::SoftError;
 use crate::integrator::{Integrator, State, VelocityVerlet};
 use crate::law::{ContactForce, PairProperties};
 use crate::neighbour::VerletList;
-use crate::pairs::{self, Columns, Scratch, Sums, Worst, kinematics};
+use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
 use crate::reorder;
 use crate::timestep;
 use crate::walls::{Surface, WallLists, surfaces};
@@ -180,7 +180,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             reorder: self.spatial_order,
             user_force: Vec::new(),
             user_torque: Vec::new(),
-            batch: Scratch::<V, L::History>::default(),
+            batch: Vec::new(),
         };
         engine.rebuild(0.0)?;
         // The initial evaluation advances no history (dt = 0).
@@ -243,7 +243,7 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     user_force: Vec<V>,
     user_torque: Vec<S::Omega<V>>,
     // Scratch of the two-pass pair forces.
-    batch: Scratch<V, L::History>,
+    batch: Vec<Touch<V>>,
 }
 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, VelocityVerlet<V, S>> {

@@ -42,7 +42,6 @@ pub mod engine;
 pub mod error;
 pub mod impact;
 pub mod integrator;
-mod lanes;
 pub mod law;
 mod neighbour;
 mod pairs;

@@ -14,7 +14,6 @@
 
 use granular_core::{Spin, Vector};
 
-use crate::lanes::{self, Contact, Lanes};
 use crate::law::{ContactForce, Kinematics, PairProperties};
 use crate::neighbour::{IMAGES, VerletList};
 
@@ -35,22 +34,6 @@ pub(crate) struct Touch<V> {
     live: bool,
     d: V,
     r2: f64,
-}
-
-/// Scratch space of the pair forces: the first pass's batch and the lanes of the law.
-#[derive(Debug, Clone)]
-pub(crate) struct Scratch<V: Vector, H> {
-    batch: Vec<Touch<V>>,
-    lanes: Box<Lanes<V, H>>,
-}
-
-impl<V: Vector, H: Copy + Default> Default for Scratch<V, H> {
-    fn default() -> Self {
-        Self {
-            batch: Vec::new(),
-            lanes: Box::default(),
-        }
-    }
 }
 
 /// The particle columns the contact forces read, all of the same length.
@@ -75,13 +58,13 @@ pub(crate) struct Sums<'a, V: Vector, S: Spin> {
 ///
 /// `PERIODIC`: pairs may meet through a periodic image (their separation is shifted);
 /// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too.
-/// `scratch` is scratch space.
+/// `batch` is scratch space.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool>(
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
     list: &mut VerletList<V, L::History>,
-    scratch: &mut Scratch<V, L::History>,
+    batch: &mut Vec<Touch<V>>,
     law: &L,
     worst: &mut Worst,
     dt: f64,
@@ -91,8 +74,6 @@ where
     S: Spin,
     L: ContactForce<V, S>,
 {
-    let Scratch { batch, lanes } = scratch;
-    let lanes = &mut **lanes;
     batch.resize(BATCH, Touch::default());
     // A fixed-size batch: the index into it needs no bounds check.
     let Some(batch) = batch.first_chunk_mut::<BATCH>() else {
@@ -156,7 +137,6 @@ where
         }
         contacts += touching_forces::<V, S, L, SHEARED>(
             &batch[..k],
-            lanes,
             c,
             sums,
             history,
@@ -168,20 +148,15 @@ where
             dt,
         );
     }
-    if !lanes.is_empty() {
-        lanes::evaluate::<V, S, L>(lanes, law, dt, sums, history, worst, &mut deepest);
-    }
     contacts
 }
 
-/// The second pass: every touching entry of `batch` gathered into `lanes`, each full group
-/// of lanes evaluated (see [`lanes`](crate::lanes)); a last partial group is left for
-/// [`pair_forces`] to evaluate.
+/// The second pass: the law for every touching entry of `batch`, its force and torques
+/// added to both particles.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
 fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: bool>(
     batch: &[Touch<V>],
-    lanes: &mut Lanes<V, L::History>,
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
     history: &mut [L::History],
@@ -196,47 +171,45 @@ fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: boo
     // all the lookups of that particle.
     let n = c.x.len();
     let (v, w, radius, inv_mass) = (&c.v[..n], &c.w[..n], &c.radius[..n], &c.inv_mass[..n]);
+    let (force, torque) = (&mut sums.force[..n], &mut sums.torque[..n]);
     let mut contacts = 0;
     for t in batch {
         let (i, j, entry) = (t.i as usize, t.j as usize, t.entry as usize);
         if i >= n || j >= n {
             continue;
         }
-        let Some(&stored) = history.get(entry) else {
+        let Some(h) = history.get_mut(entry) else {
             continue;
         };
         // A contact that is new this step starts from the default history (rare, so the
         // branch is predicted).
-        let mut h = if t.live {
-            stored
-        } else {
-            L::History::default()
-        };
+        if !t.live {
+            *h = L::History::default();
+        }
 
         let (ri, rj) = (radius[i], radius[j]);
+        let reach = ri + rj;
         let r2 = t.r2;
         let sum = inv_mass[i] + inv_mass[j];
         // Rare: an immovable pair (Σ 1/m = 0) or coinciding centres (r = 0).
         if sum * r2 <= 0.0 {
             if r2 <= 0.0 && sum > 0.0 {
                 contacts += 1;
-                let reach = ri + rj;
                 // A row holds the pairs of its lower index: i < j.
                 if i < j {
-                    let (lower, upper) = sums.force.split_at_mut(j);
+                    let (lower, upper) = force.split_at_mut(j);
                     coinciding::<V, S, L>(
                         law,
                         reach,
                         ri,
                         rj,
                         sum,
-                        &mut h,
+                        h,
                         dt,
                         &mut lower[i],
                         &mut upper[0],
                     );
                 }
-                history[entry] = h;
                 let fraction = reach / ri.min(rj);
                 *deepest = deepest.max(fraction);
                 worst.record(fraction, reach, ri.min(rj), i, j, None);
@@ -244,36 +217,51 @@ fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: boo
             continue;
         }
         contacts += 1;
+        let r = r2.sqrt();
+        // One division gives both 1/r and m* = 1/Σ(1/m).
+        let inv = 1.0 / (r * sum);
+        let n_ij = t.d * (inv * sum);
+        let effective_mass = inv * r;
+        let overlap = reach - r;
+        // Radii are finite and positive: a plain comparison, without f64::min's NaN care.
+        let rmin = if ri < rj { ri } else { rj };
+        if overlap > *deepest * rmin {
+            *deepest = overlap / rmin;
+            worst.record(*deepest, overlap, rmin, i, j, None);
+        }
         let mut dv = v[i] - v[j];
         if SHEARED && let Some(&img) = image.get(entry) {
             dv -= velocity_shift[img as usize];
         }
-        let (wi, wj) = (S::omega::<V>(w[i]), S::omega::<V>(w[j]));
-        if lanes.is_full() {
-            lanes::evaluate::<V, S, L>(lanes, law, dt, sums, history, worst, deepest);
+        let pair = PairProperties {
+            effective_mass,
+            // R* = r_i r_j/(r_i + r_j); laws that do not use it let it fold away.
+            effective_radius: ri * rj / reach,
+        };
+        let wi = S::omega::<V>(w[i]);
+        let lever = if L::TANGENTIAL {
+            wi * ri + S::omega::<V>(w[j]) * rj
+        } else {
+            wi
+        };
+        let mut kin = kinematics::<V>(L::TANGENTIAL, n_ij, overlap, dv, lever, pair);
+        if L::ROLLING {
+            kin.relative_spin = wi - S::omega::<V>(w[j]);
         }
-        lanes.push(&Contact {
-            entry: t.entry,
-            i: t.i,
-            j: t.j,
-            d: t.d,
-            r2,
-            radius_i: ri,
-            radius_j: rj,
-            inv_mass_sum: sum,
-            dv,
-            lever: if L::TANGENTIAL {
-                wi * ri + wj * rj
-            } else {
-                V::Angular::default()
-            },
-            relative_spin: if L::ROLLING {
-                wi - wj
-            } else {
-                V::Angular::default()
-            },
-            history: h,
-        });
+        let resp = law.force(&kin, h, dt);
+        let f = n_ij * resp.normal + resp.tangential;
+        force[i] += f;
+        force[j] -= f;
+        if L::TANGENTIAL && S::ROTATES {
+            // τ_i = (−a_i n) × f_t, τ_j = (a_j n) × (−f_t).
+            let nf = n_ij.cross(resp.tangential);
+            torque[i] = S::store_omega::<V>(S::omega::<V>(torque[i]) - nf * ri);
+            torque[j] = S::store_omega::<V>(S::omega::<V>(torque[j]) - nf * rj);
+        }
+        if L::ROLLING && S::ROTATES {
+            torque[i] = S::store_omega::<V>(S::omega::<V>(torque[i]) + resp.rolling_torque);
+            torque[j] = S::store_omega::<V>(S::omega::<V>(torque[j]) - resp.rolling_torque);
+        }
     }
     contacts
 }

@@ -160,19 +160,14 @@ impl<V: Vector, N: NormalLaw> ContactForce<V, Spinning> for Frictional<N> {
         let along = spring.dot(n);
         spring -= n * along;
         let kept = spring.length_squared();
-        // Each choice below picks a scalar factor rather than a vector, so that evaluated
-        // over several contacts at once it costs one select instead of one per component
-        // (× 1 is exact: the contacts that take the other branch are unchanged).
-        let rescale = if kept > 0.0 {
-            ((kept + along * along) / kept).sqrt()
-        } else {
-            0.0
-        };
-        spring *= if along * along > 1e-6 * kept {
-            rescale
-        } else {
-            1.0
-        };
+        if along * along > 1e-6 * kept {
+            let old = kept + along * along;
+            spring = if kept > 0.0 {
+                spring * (old / kept).sqrt()
+            } else {
+                V::ZERO
+            };
+        }
         let g = c.tangential_velocity;
         spring -= g * (t.stiffness_at(c.overlap, &c.pair) * dt);
         let gamma = t.damping + t.damping_per_mass * c.pair.effective_mass;
@@ -183,19 +178,19 @@ impl<V: Vector, N: NormalLaw> ContactForce<V, Spinning> for Frictional<N> {
         let trial = ft.length_squared();
         let static_cap = t.mu_static * load;
         let dynamic_cap = t.mu_dynamic * load;
-        let cap = if h.sliding { dynamic_cap } else { static_cap };
-        let sliding = trial > cap * cap;
-        // Sliding: hold the force at μ_d f_n (trial > 0 then) and put the spring where that
-        // force leaves it.
-        ft *= if sliding {
-            dynamic_cap / trial.sqrt()
+        let sliding = if h.sliding {
+            trial > dynamic_cap * dynamic_cap
         } else {
-            1.0
+            trial > static_cap * static_cap
         };
-        if t.damped {
-            spring = if sliding { ft + g * gamma } else { spring };
-        } else {
-            spring = ft;
+        if sliding {
+            // Hold the force at μ_d f_n and put the spring where that force leaves it.
+            ft = if trial > 0.0 {
+                ft * (dynamic_cap / trial.sqrt())
+            } else {
+                V::ZERO
+            };
+            spring = ft + g * gamma;
         }
         *h = TangentialHistory { spring, sliding };
         Response {
