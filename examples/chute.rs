@@ -1,14 +1,15 @@
 //! The LAMMPS chute benchmark scene, run with granular-soft.
 //!
 //! ```text
-//! cargo run --release --example chute [-- --data PATH --steps 300 --out DIR]
+//! cargo run --release --example chute [-- --data PATH --steps 300 --skin 0.2 --out DIR]
 //! ```
 //!
 //! 44 800 spheres (d = 1, ρ = 1) settled on a floor at z = 0, periodic in x and y, under
 //! gravity 1 tilted 26° from −z towards +x. Contacts follow LAMMPS `gran/hooke/history`
 //! with k_n = 2000, k_t = 2/7 k_n, γ_n = 50 per unit effective mass (the force is
 //! k_n ξ + m* γ_n ξ̇ with a tensile tail, as in LAMMPS), no tangential damping (dampflag 0),
-//! μ = 0.5; the floor has the same law. dt = 0.001, skin 0.2. The default 300 steps take
+//! μ = 0.5; the floor has the same law. dt = 0.001, skin 0.2 (LAMMPS's `neighbor 0.2`; `--skin` changes it: the list is exact for
+//! any skin, only its cost moves). The default 300 steps take
 //! seconds; `benches/peers/lammps.sh` runs 5 000 steps of the same scene with LAMMPS and with
 //! this example and compares particle-steps per second.
 
@@ -65,6 +66,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let args = Args::from_env()?;
     let data = args.string("data", &default_data().display().to_string());
     let steps: u64 = args.get("steps", 300)?;
+    let skin: f64 = args.get("skin", 0.2)?;
     let out = args.out_dir("chute")?;
     args.finish()?;
 
@@ -90,7 +92,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let tangential = CundallStrack::new(TangentialStiffness::Constant(2.0 / 7.0 * kn), 0.5, 0.5)?;
     let law = Frictional::new(normal, tangential);
     let dt = 0.001;
-    let mut engine = SoftEngine::builder(scene, law, dt).skin(0.2).build()?;
+    let mut engine = SoftEngine::builder(scene, law, dt).skin(skin).build()?;
     let started = Instant::now();
     let cpu_before = cpu_seconds();
     let stats = engine.advance_to(steps as f64 * dt)?;

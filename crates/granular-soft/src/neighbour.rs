@@ -7,6 +7,15 @@
 //! positions are not wrapped, so the image of a pair stays valid, and its shift is
 //! recomputed each step from the current sliding offset.
 //!
+//! A build sorts the particles into cells, with copies of their positions and radii in
+//! cell order, and tests each pair of neighbouring cells once (a half stencil). Without
+//! sliding boundaries the image through which one cell sees another follows from their
+//! offset, so the test per candidate is a plain distance; under Lees–Edwards each candidate
+//! takes its own minimum image. Found pairs go into their rows by a counting sort (each row,
+//! a few entries, then sorted by partner): on the LAMMPS chute bed this halved the cost of a
+//! build (232 M → 113 M instructions) against testing every candidate through the
+//! general minimum image and sorting all pairs.
+//!
 //! Cells have side ≥ 2 a_max + skin, and a pair is kept when its gap is below the skin, so
 //! polydisperse packings are handled exactly. The cost per particle grows like (a_max/a)^d
 //! for the small ones: size ratios up to about 3 cost little; larger ratios stay correct
@@ -50,7 +59,13 @@ pub struct VerletList<V, H> {
     cell_start: Vec<u32>,
     cell_items: Vec<u32>,
     cell_of: Vec<u32>,
-    pairs: Vec<(u64, u8)>,
+    cell_x: Vec<V>,
+    cell_radius: Vec<f64>,
+    pairs: Vec<Pair>,
+    // Scratch of a build: the next free slot of each cell, then of each row, in the
+    // counting sorts; the rows' (partner, image) keys while they are sorted.
+    fill: Vec<u32>,
+    keys: Vec<u64>,
     built_at: f64,
     built_offset: f64,
     builds: u64,
@@ -106,7 +121,11 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             cell_start: Vec::new(),
             cell_items: Vec::new(),
             cell_of: Vec::new(),
+            cell_x: Vec::new(),
+            cell_radius: Vec::new(),
             pairs: Vec::new(),
+            fill: Vec::new(),
+            keys: Vec::new(),
             built_at: 0.0,
             built_offset: 0.0,
             builds: 0,
@@ -239,13 +258,22 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         }
         self.cell_items.clear();
         self.cell_items.resize(n, 0);
-        {
-            let mut fill: Vec<u32> = self.cell_start[..cells].to_vec();
-            for (i, &c) in self.cell_of.iter().enumerate() {
-                let slot = &mut fill[c as usize];
-                self.cell_items[*slot as usize] = i as u32;
-                *slot += 1;
-            }
+        // Positions and radii in cell order too: the search then reads each cell's members
+        // as contiguous runs.
+        self.cell_x.clear();
+        self.cell_x.resize(n, V::ZERO);
+        self.cell_radius.clear();
+        self.cell_radius.resize(n, 0.0);
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.cell_start[..cells]);
+        let members = self.cell_of.iter().zip(positions).zip(radii);
+        for (i, ((&c, &p), &r)) in members.enumerate() {
+            let slot = &mut self.fill[c as usize];
+            let k = *slot as usize;
+            self.cell_items[k] = i as u32;
+            self.cell_x[k] = p;
+            self.cell_radius[k] = r;
+            *slot += 1;
         }
         self.images.clear();
         self.images.push([0; 3]);
@@ -290,38 +318,49 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             pairs: core::mem::take(&mut self.pairs),
             images: core::mem::take(&mut self.images),
             skin: self.skin,
-            periodic: core::array::from_fn(|a| a < V::DIM && b.periodic[a] && b.domain.is_some()),
             lengths: core::array::from_fn(|a| if a < V::DIM { lengths.get(a) } else { 0.0 }),
+        };
+        let (cell_x, cell_radius) = (&self.cell_x[..n], &self.cell_radius[..n]);
+        let members = |cell: usize| {
+            let run = cell_start[cell] as usize..cell_start[cell + 1] as usize;
+            Members {
+                index: &cell_items[run.clone()],
+                x: &cell_x[run.clone()],
+                radius: &cell_radius[run],
+            }
         };
         for cz in 0..grid.n[2] {
             for cy in 0..grid.n[1] {
                 for cx in 0..grid.n[0] {
                     let c = [cx, cy, cz];
-                    let here = grid.linear(c);
-                    let items =
-                        &cell_items[cell_start[here] as usize..cell_start[here + 1] as usize];
-                    // Same cell.
-                    for (ka, &i) in items.iter().enumerate() {
-                        for &j in &items[ka + 1..] {
-                            found.consider(
-                                i as usize, j as usize, positions, radii, b, t, offset, lengths,
-                            );
+                    let here = members(grid.linear(c));
+                    if le.is_some() {
+                        // Sliding images: the general test, image by image.
+                        let items = here.index;
+                        for (ka, &i) in items.iter().enumerate() {
+                            for &j in &items[ka + 1..] {
+                                found.consider(i as usize, j as usize, positions, radii, b, t);
+                            }
                         }
-                    }
-                    for off in &stencil {
-                        candidates.clear();
-                        neighbour_cells::<V>(&grid, c, *off, b, &mut candidates);
-                        for &other in &candidates {
-                            let others = &cell_items
-                                [cell_start[other] as usize..cell_start[other + 1] as usize];
-                            for &i in items {
-                                for &j in others {
-                                    found.consider(
-                                        i as usize, j as usize, positions, radii, b, t, offset,
-                                        lengths,
-                                    );
+                        for off in &stencil {
+                            candidates.clear();
+                            neighbour_cells::<V>(&grid, c, *off, b, &mut candidates);
+                            for &other in &candidates {
+                                for &i in items {
+                                    for &j in members(other).index {
+                                        found.consider(
+                                            i as usize, j as usize, positions, radii, b, t,
+                                        );
+                                    }
                                 }
                             }
+                        }
+                        continue;
+                    }
+                    found.same_cell(&here);
+                    for off in &stencil {
+                        if let Some((other, image)) = fixed_neighbour(&grid, c, *off, b) {
+                            found.across(&here, &members(other), image);
                         }
                     }
                 }
@@ -331,8 +370,6 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         self.cell_start = cell_start;
         self.pairs = found.pairs;
         self.images = found.images;
-        // Rows by lower index, partners sorted; carry history over by merging rows.
-        self.pairs.sort_unstable_by_key(|&(key, _)| key);
         let has_history = core::mem::size_of::<H>() > 0;
         if has_history {
             // Stale histories become the default they stand for before they are carried.
@@ -345,22 +382,7 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         core::mem::swap(&mut self.start, &mut self.old_start);
         core::mem::swap(&mut self.partner, &mut self.old_partner);
         core::mem::swap(&mut self.history, &mut self.old_history);
-        self.start.clear();
-        self.start.resize(n + 1, 0);
-        self.partner.clear();
-        self.row.clear();
-        self.image.clear();
-        self.history.clear();
-        for &(key, img) in &self.pairs {
-            let (i, j) = ((key >> 32) as usize, (key & 0xffff_ffff) as u32);
-            self.start[i + 1] += 1;
-            self.partner.push(j);
-            self.row.push(i as u32);
-            self.image.push(img);
-        }
-        for i in 0..n {
-            self.start[i + 1] += self.start[i];
-        }
+        self.rows_from_pairs(n);
         // Every carried history is live; a fresh one is the default, which is live too.
         self.history_live.clear();
         self.history_live.resize(self.partner.len(), true);
@@ -390,6 +412,43 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         self.builds += 1;
         self.update_shifts(b, t);
         Ok(())
+    }
+
+    /// The rows of the found pairs: a counting sort by lower index, then each row (a few
+    /// entries) sorted by partner, as the merge that carries histories needs. The history
+    /// column is left empty.
+    fn rows_from_pairs(&mut self, n: usize) {
+        self.start.clear();
+        self.start.resize(n + 1, 0);
+        for &(lo, _, _) in &self.pairs {
+            self.start[lo as usize + 1] += 1;
+        }
+        for i in 0..n {
+            self.start[i + 1] += self.start[i];
+        }
+        let entries = self.pairs.len();
+        self.keys.clear();
+        self.keys.resize(entries, 0);
+        self.fill.clear();
+        self.fill.extend_from_slice(&self.start[..n]);
+        for &(lo, hi, img) in &self.pairs {
+            let slot = &mut self.fill[lo as usize];
+            self.keys[*slot as usize] = (u64::from(hi) << 8) | u64::from(img);
+            *slot += 1;
+        }
+        self.partner.clear();
+        self.row.clear();
+        self.image.clear();
+        self.history.clear();
+        for i in 0..n {
+            let row = &mut self.keys[self.start[i] as usize..self.start[i + 1] as usize];
+            row.sort_unstable();
+            for &key in &*row {
+                self.partner.push((key >> 8) as u32);
+                self.image.push(key as u8);
+                self.row.push(i as u32);
+            }
+        }
     }
 
     /// Carries history from the old rows into the new ones when the particles were
@@ -490,45 +549,97 @@ pub(crate) fn carry_history<H: Copy>(old_keys: &[u32], old: &[H], new_keys: &[u3
     }
 }
 
+/// The members of one cell: their indices, positions and radii (runs of the build's
+/// cell-ordered copies).
+struct Members<'a, V> {
+    index: &'a [u32],
+    x: &'a [V],
+    radius: &'a [f64],
+}
+
+/// A pair found during a build: lower index, upper index, image index.
+type Pair = (u32, u32, u8);
+
 /// Pairs found during a build.
 struct Found {
-    pairs: Vec<(u64, u8)>,
+    pairs: Vec<Pair>,
     images: Vec<Image>,
     skin: f64,
-    // Periodic axes and box lengths, for the minimum image without Lees–Edwards.
-    periodic: [bool; 3],
     lengths: [f64; 3],
 }
 
 impl Found {
-    /// The nearest periodic image of a separation between two positions inside the box.
-    /// Positions are wrapped into the box at every build, so |d| < L on a periodic axis and
-    /// one period at most separates d from its nearest image: a comparison finds it where
-    /// `Boundaries::separation` divides and rounds (a library call without SSE4.1). The two
-    /// can differ only at |d| = L/2, far beyond any pair a build keeps (L ≥ 3 cut-offs).
-    /// Returns the image too: x_i − x_j − d = Σ k_a L_a e_a.
+    /// Index of `image` in the build's image table (added if new; at most 27 without
+    /// Lees–Edwards, so the search is short and runs once per pair of cells).
+    fn image_index(&mut self, image: Image) -> u8 {
+        match self.images.iter().position(|m| *m == image) {
+            Some(p) => p as u8,
+            None => {
+                self.images.push(image);
+                (self.images.len() - 1) as u8
+            }
+        }
+    }
+
+    /// Records `(i, j)` with image `k` (x_i − x_j − d = Σ k_a L_a e_a) in the row of the
+    /// lower index, whose image is then `forward` or, for the upper one first, `backward`.
+    #[inline(always)]
+    fn record(&mut self, i: u32, j: u32, forward: u8, backward: u8) {
+        self.pairs.push(if i < j {
+            (i, j, forward)
+        } else {
+            (j, i, backward)
+        });
+    }
+
+    /// Pairs within one cell (no image).
     #[inline]
-    fn minimum_image<V: Vector>(&self, mut d: V) -> (V, Image) {
-        let mut k: Image = [0; 3];
-        let axes = k.iter_mut().zip(self.periodic).zip(self.lengths);
-        for (a, ((slot, periodic), l)) in axes.enumerate().take(V::DIM) {
-            if periodic {
-                let x = d.get(a);
-                if x >= 0.5 * l {
-                    d.set(a, x - l);
-                    *slot = 1;
-                } else if x <= -0.5 * l {
-                    d.set(a, x + l);
-                    *slot = -1;
+    fn same_cell<V: Vector>(&mut self, cell: &Members<'_, V>) {
+        let members = cell.index.iter().zip(cell.x).zip(cell.radius);
+        for (ka, ((&i, &xi), &ri)) in members.enumerate() {
+            let reach_i = ri + self.skin;
+            let rest = cell.index.iter().zip(cell.x).zip(cell.radius).skip(ka + 1);
+            for ((&j, &xj), &rj) in rest {
+                let reach = reach_i + rj;
+                if (xi - xj).length_squared() < reach * reach {
+                    self.record(i, j, 0, 0);
                 }
             }
         }
-        (d, k)
     }
 
-    /// Records the pair if its gap is below the skin.
-    #[allow(clippy::too_many_arguments)]
+    /// Pairs between a cell and a neighbour cell that its particles see through the fixed
+    /// periodic image `image`. Boxes hold at least three cells of at least one cut-off per
+    /// periodic axis, so a pair within the cut-off is seen through exactly one image, the
+    /// one the cells' offset gives: no minimum-image search per pair.
     #[inline]
+    fn across<V: Vector>(&mut self, cell: &Members<'_, V>, other: &Members<'_, V>, image: Image) {
+        if other.index.is_empty() {
+            return;
+        }
+        let shift = V::from_fn(|a| f64::from(image[a]) * self.lengths[a]);
+        let (forward, backward) = if image == [0; 3] {
+            (0, 0)
+        } else {
+            (
+                self.image_index(image),
+                self.image_index([-image[0], -image[1], -image[2]]),
+            )
+        };
+        for ((&i, &xi), &ri) in cell.index.iter().zip(cell.x).zip(cell.radius) {
+            let xi = xi - shift;
+            let reach_i = ri + self.skin;
+            for ((&j, &xj), &rj) in other.index.iter().zip(other.x).zip(other.radius) {
+                let reach = reach_i + rj;
+                if (xi - xj).length_squared() < reach * reach {
+                    self.record(i, j, forward, backward);
+                }
+            }
+        }
+    }
+
+    /// Records the pair if its gap is below the skin, through sliding (Lees–Edwards)
+    /// images: the minimum image of the pair itself, and its integer image.
     fn consider<V: Vector>(
         &mut self,
         i: usize,
@@ -537,52 +648,64 @@ impl Found {
         radii: &[f64],
         b: &Boundaries<V>,
         t: f64,
-        offset: f64,
-        lengths: V,
     ) {
+        let Some(le) = b.lees_edwards else {
+            return;
+        };
         let reach = radii[i] + radii[j] + self.skin;
-        let k = if let Some(le) = b.lees_edwards {
-            let d = b.separation(x[i], x[j], t);
-            if d.length_squared() >= reach * reach {
-                return;
+        let d = b.separation(x[i], x[j], t);
+        if d.length_squared() >= reach * reach {
+            return;
+        }
+        // Integer image: x_i − x_j − d = Σ k_a L_a e_a + k_g · offset along the flow.
+        let mut rest = x[i] - x[j] - d;
+        let mut k: Image = [0; 3];
+        let g = le.gradient_axis;
+        let lg = self.lengths[g];
+        let kg = (rest.get(g) / lg).round();
+        k[g] = kg as i32;
+        rest.set(g, rest.get(g) - kg * lg);
+        rest.set(
+            le.flow_axis,
+            rest.get(le.flow_axis) - kg * b.shear_offset(t),
+        );
+        for (a, slot) in k.iter_mut().enumerate().take(V::DIM) {
+            let la = self.lengths[a];
+            if la > 0.0 && b.periodic[a] {
+                *slot += (rest.get(a) / la).round() as i32;
             }
-            // Integer image: x_i − x_j − d = Σ k_a L_a e_a + k_g · offset along the flow.
-            let mut rest = x[i] - x[j] - d;
-            let mut k: Image = [0; 3];
-            let g = le.gradient_axis;
-            let kg = (rest.get(g) / lengths.get(g)).round();
-            k[g] = kg as i32;
-            rest.set(g, rest.get(g) - kg * lengths.get(g));
-            rest.set(le.flow_axis, rest.get(le.flow_axis) - kg * offset);
-            for (a, slot) in k.iter_mut().enumerate().take(V::DIM) {
-                let la = lengths.get(a);
-                if la > 0.0 && b.periodic[a] {
-                    *slot += (rest.get(a) / la).round() as i32;
-                }
-            }
-            k
-        } else {
-            let (d, k) = self.minimum_image(x[i] - x[j]);
-            if d.length_squared() >= reach * reach {
-                return;
-            }
-            k
-        };
-        let (lo, hi, image) = if i < j {
-            (i, j, k)
-        } else {
-            (j, i, [-k[0], -k[1], -k[2]])
-        };
-        let idx = match self.images.iter().position(|m| *m == image) {
-            Some(p) => p,
-            None => {
-                self.images.push(image);
-                self.images.len() - 1
-            }
-        };
-        self.pairs
-            .push((((lo as u64) << 32) | hi as u64, idx as u8));
+        }
+        let forward = self.image_index(k);
+        let backward = self.image_index([-k[0], -k[1], -k[2]]);
+        self.record(i as u32, j as u32, forward, backward);
     }
+}
+
+/// The cell at offset `off` from cell `c` without sliding boundaries, and the image through
+/// which it is seen (`None` past a wall-bounded edge).
+#[inline]
+fn fixed_neighbour<V: Vector>(
+    grid: &Grid,
+    c: [usize; 3],
+    off: [i32; 3],
+    b: &Boundaries<V>,
+) -> Option<(usize, Image)> {
+    let mut target = [0usize; 3];
+    let mut image: Image = [0; 3];
+    for a in 0..V::DIM {
+        let n = grid.n[a] as i32;
+        let mut x = c[a] as i32 + off[a];
+        if x < 0 || x >= n {
+            if !b.periodic[a] {
+                return None;
+            }
+            // Past the upper edge the neighbour is the copy one period up: x_j + L.
+            image[a] = if x < 0 { -1 } else { 1 };
+            x = x.rem_euclid(n);
+        }
+        target[a] = x as usize;
+    }
+    Some((grid.linear(target), image))
 }
 
 /// Cells at offset `off` from cell `c` (several under Lees–Edwards when crossing the

@@ -1,6 +1,8 @@
 //! The Verlet list finds exactly the touching pairs a brute-force minimum-image search finds:
 //! polydisperse spheres (size ratio 5) in a box periodic on every axis, with and without
-//! Lees–Edwards shear, while the list ages and is rebuilt.
+//! Lees–Edwards shear, while the list ages and is rebuilt; and in the smallest periodic box
+//! the grid allows (three cells per axis, where a cell sees its neighbours on both sides
+//! through different images), periodic on some axes only.
 
 use glam::{DVec2, DVec3};
 use granular_core::{Spinless, rng};
@@ -25,10 +27,23 @@ fn brute_force<V: ParryVector>(e: &SoftEngine<V, Spinless, LinearSpringDashpot>)
     n
 }
 
-fn check<V: ParryVector>(sheared: bool) -> (u64, usize) {
+/// A box of `side` periodic on the axes `periodic` holding `count` spheres.
+struct Case {
+    side: f64,
+    count: usize,
+    periodic: [bool; 3],
+    sheared: bool,
+}
+
+fn check<V: ParryVector>(case: &Case) -> (u64, usize) {
     let mut g = rng::stream(11, 0);
-    let side = 12.0;
-    let inits: Vec<ParticleInit<V>> = (0..400)
+    let Case {
+        side,
+        count,
+        periodic,
+        sheared,
+    } = *case;
+    let inits: Vec<ParticleInit<V>> = (0..count)
         .map(|_| {
             let p = V::from_fn(|_| g.random::<f64>() * side);
             let v = V::from_fn(|_| g.random::<f64>() - 0.5);
@@ -38,7 +53,7 @@ fn check<V: ParryVector>(sheared: bool) -> (u64, usize) {
         .collect();
     let mut b = Scene::<V>::builder()
         .domain(V::ZERO, V::splat(side))
-        .periodic([true; 3])
+        .periodic(periodic)
         .particles(inits);
     if sheared {
         b = b.lees_edwards(0.5, 0, 1);
@@ -64,12 +79,34 @@ fn check<V: ParryVector>(sheared: bool) -> (u64, usize) {
 #[test]
 fn verlet_list_matches_brute_force() {
     for sheared in [false, true] {
-        let (builds3, c3) = check::<DVec3>(sheared);
-        let (builds2, c2) = check::<DVec2>(sheared);
+        let case = Case {
+            side: 12.0,
+            count: 400,
+            periodic: [true; 3],
+            sheared,
+        };
+        let (builds3, c3) = check::<DVec3>(&case);
+        let (builds2, c2) = check::<DVec2>(&case);
         eprintln!(
             "neighbour search (Lees–Edwards {sheared}): 3D {c3} contacts, {builds3} builds; 2D {c2} contacts, {builds2} builds"
         );
         assert!(builds3 > 2 && builds2 > 2 && c3 > 0 && c2 > 0);
+    }
+}
+
+#[test]
+fn verlet_list_matches_brute_force_in_three_cells_per_axis() {
+    // Cut-off 2 · 0.5 + 0.3 = 1.3: a box of side 4 holds three cells per periodic axis.
+    for periodic in [[true; 3], [true, false, true]] {
+        let case = Case {
+            side: 4.0,
+            count: 40,
+            periodic,
+            sheared: false,
+        };
+        let (builds3, c3) = check::<DVec3>(&case);
+        let (builds2, c2) = check::<DVec2>(&case);
+        assert!(builds3 > 2 && builds2 > 2 && c3 > 0 && c2 > 0, "{c3} {c2}");
     }
 }
 
