@@ -4,6 +4,7 @@ use granular_core::{Spin, params};
 use granular_scene::wall::ParryVector;
 use granular_scene::{BackwardsInTime, Boundaries, Engine, Scene};
 
+use crate::contacts::{self, Contact};
 use crate::error::SoftError;
 use crate::integrator::{Integrator, State, VelocityVerlet};
 use crate::law::{ContactForce, PairProperties};
@@ -331,6 +332,56 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     #[inline]
     fn user_index(&self, k: usize) -> usize {
         self.order.get(k).map_or(k, |&u| u as usize)
+    }
+
+    /// The particle–particle contacts at the current state, in the scene's numbering: each
+    /// touching pair once, with its branch vector, overlap and force (walls are not
+    /// included; pairs of two immovable bodies neither). Computed on request from the
+    /// Verlet list, in O(list length).
+    ///
+    /// The force is the law at the current positions and velocities with the pair's stored
+    /// history, advancing nothing. For laws without dashpots it is the force of the last
+    /// evaluation; a dashpot sees the velocity at the end of the step, where the step itself
+    /// used velocity Verlet's extrapolated end-of-step velocity (they differ at third order
+    /// in dt), and with Gear's corrector the positions moved after the evaluation too.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use granular_scene::{Engine, Mass, ParticleInit, Scene};
+    /// use granular_soft::{SoftEngine, law::{LinearSpringDashpot, LinearVariant}};
+    ///
+    /// // Two spheres of radius 0.5 pressed to an overlap of 0.01: one contact, k ξ = 10.
+    /// let scene = Scene::<DVec3>::builder()
+    ///     .particle(ParticleInit::new(DVec3::ZERO, 0.5).mass(Mass::Given(1.0)))
+    ///     .particle(ParticleInit::new(DVec3::new(0.99, 0.0, 0.0), 0.5).mass(Mass::Given(1.0)))
+    ///     .build()?;
+    /// let law = LinearSpringDashpot::new(1000.0, 0.0, LinearVariant::Tensile)?;
+    /// let engine = SoftEngine::builder(scene, law, 1e-4).build()?;
+    /// let contacts = engine.contacts();
+    /// assert_eq!(contacts.len(), 1);
+    /// let c = contacts[0];
+    /// assert!((c.overlap - 0.01).abs() < 1e-12 && (c.normal_force - 10.0).abs() < 1e-9);
+    /// // The force on the first body points away from the second.
+    /// assert!(c.force.dot(c.branch) > 0.0);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn contacts(&self) -> Vec<Contact<V>> {
+        let n = self.x.len();
+        let columns = Columns {
+            x: &self.x,
+            v: &self.v[..n],
+            w: &self.w[..n],
+            radius: &self.radius[..n],
+            inv_mass: &self.inv_mass[..n],
+        };
+        contacts::contacts(
+            &columns,
+            &self.list,
+            &self.law,
+            self.boundaries.lees_edwards.is_some(),
+            |k| self.user_index(k),
+        )
     }
 
     /// Elastic energy stored in all contacts (normal and tangential springs) at the current

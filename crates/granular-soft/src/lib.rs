@@ -15,7 +15,9 @@
 //! - [`SoftEngine`]: implements [`Engine`](granular_scene::Engine) in 2D and 3D with walls
 //!   (moving too), periodic axes and Lees–Edwards shear; refuses dt > t_c/5 and stops with
 //!   an error, never NaN, when an overlap grows too deep;
-//! - [`timestep`]: contact times, the step for a target error, the Rayleigh time.
+//! - [`timestep`]: contact times, the step for a target error, the Rayleigh time;
+//! - [`contacts`]: the contacts of the current state on request ([`SoftEngine::contacts`]),
+//!   for contact forces, coordination numbers and the contact stress.
 //!
 //! ```
 //! use granular_scene::{Engine, Mass, ParticleInit, Scene, wall::{Plane, SceneWall}};
@@ -38,6 +40,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+pub mod contacts;
 pub mod engine;
 pub mod error;
 pub mod impact;
@@ -49,6 +52,7 @@ mod reorder;
 pub mod timestep;
 mod walls;
 
+pub use contacts::Contact;
 pub use engine::{DEFAULT_MAX_OVERLAP, SoftEngine, SoftEngineBuilder, SoftStats};
 pub use error::SoftError;
 pub use integrator::{Gear5, Integrator, State, SymplecticEuler, VelocityVerlet};
