@@ -1,7 +1,7 @@
 //! The LAMMPS chute benchmark scene, run with granular-soft.
 //!
 //! ```text
-//! cargo run --release --example chute [-- --data PATH --steps 300 --skin 0.2 --out DIR]
+//! cargo run --release --example chute [-- --data PATH --steps 300 --skin 0.2 --near-skin 0.05 --out DIR]
 //! ```
 //!
 //! 44 800 spheres (d = 1, ρ = 1) settled on a floor at z = 0, periodic in x and y, under
@@ -67,6 +67,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let data = args.string("data", &default_data().display().to_string());
     let steps: u64 = args.get("steps", 300)?;
     let skin: f64 = args.get("skin", 0.2)?;
+    let near_skin: f64 = args.get("near-skin", granular::soft::DEFAULT_NEAR_SKIN * skin)?;
     let out = args.out_dir("chute")?;
     args.finish()?;
 
@@ -92,7 +93,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let tangential = CundallStrack::new(TangentialStiffness::Constant(2.0 / 7.0 * kn), 0.5, 0.5)?;
     let law = Frictional::new(normal, tangential);
     let dt = 0.001;
-    let mut engine = SoftEngine::builder(scene, law, dt).skin(skin).build()?;
+    let mut engine = SoftEngine::builder(scene, law, dt)
+        .skin(skin)
+        .near_skin(near_skin)
+        .build()?;
     let started = Instant::now();
     let cpu_before = cpu_seconds();
     let stats = engine.advance_to(steps as f64 * dt)?;
@@ -111,6 +115,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .line("steps", stats.steps)
         .line("list_rebuilds", stats.rebuilds)
         .line("verlet_pairs", engine.list_len())
+        .line("near_rebuilds", engine.near_rebuilds())
+        .line("near_pairs", engine.near_list_len())
         .line("contacts", stats.contacts)
         .line("wall_contacts", stats.wall_contacts)
         .num(

@@ -18,6 +18,9 @@ use crate::walls::{Surface, WallLists, surfaces};
 /// [`SoftError::OverlapTooLarge`].
 pub const DEFAULT_MAX_OVERLAP: f64 = 0.3;
 
+/// Default near skin, as a fraction of the skin (see [`SoftEngineBuilder::near_skin`]).
+pub const DEFAULT_NEAR_SKIN: f64 = 0.25;
+
 /// What one `advance_to` did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SoftStats {
@@ -42,6 +45,7 @@ pub struct SoftEngineBuilder<V: ParryVector, S: Spin, L: ContactForce<V, S>, I> 
     integrator: I,
     dt: f64,
     skin: Option<f64>,
+    near_skin: Option<f64>,
     max_overlap: f64,
     impact_speed: Option<f64>,
     spatial_order: bool,
@@ -71,6 +75,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             integrator,
             dt: self.dt,
             skin: self.skin,
+            near_skin: self.near_skin,
             max_overlap: self.max_overlap,
             impact_speed: self.impact_speed,
             spatial_order: self.spatial_order,
@@ -81,6 +86,17 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     #[must_use]
     pub fn skin(mut self, skin: f64) -> Self {
         self.skin = Some(skin);
+        self
+    }
+
+    /// Near skin (default [`DEFAULT_NEAR_SKIN`] × the skin). The force pass measures only
+    /// the list entries whose gap was below the near skin when the near list was last
+    /// built from the Verlet list, which happens when some particle has moved half of it;
+    /// every touching pair is still found. Equal to the skin, the force pass measures every
+    /// entry of the Verlet list at every step.
+    #[must_use]
+    pub fn near_skin(mut self, near_skin: f64) -> Self {
+        self.near_skin = Some(near_skin);
         self
     }
 
@@ -116,7 +132,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     /// of the initial state.
     ///
     /// # Errors
-    /// dt ≤ 0 or non-finite, a negative skin, dt > t_c/5 for the stiffest contact of the
+    /// dt ≤ 0 or non-finite, a skin or near skin not positive, a near skin thicker than the
+    /// skin, dt > t_c/5 for the stiffest contact of the
     /// scene, a periodic box shorter than three cut-offs, or an initial overlap beyond the
     /// allowed fraction.
     pub fn build(self) -> Result<SoftEngine<V, S, L, I>, SoftError> {
@@ -127,6 +144,16 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             Some(s) => params::positive("skin", s)?,
             None => (0.4 * max_r).max(f64::MIN_POSITIVE),
         };
+        let near_skin = match self.near_skin {
+            Some(s) => params::positive("near skin", s)?,
+            None => DEFAULT_NEAR_SKIN * skin,
+        };
+        if near_skin > skin {
+            return Err(granular_core::ParameterError::Inconsistent {
+                what: format!("near skin {near_skin} must not exceed the skin {skin}"),
+            }
+            .into());
+        }
         if self.max_overlap.is_nan() || self.max_overlap <= 0.0 {
             return Err(granular_core::ParameterError::NotPositive {
                 name: "maximum overlap fraction",
@@ -161,7 +188,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             torque: vec![zero_w; n],
             prev_force: vec![V::ZERO; n],
             prev_torque: vec![zero_w; n],
-            list: VerletList::new(skin),
+            list: VerletList::new(skin, near_skin),
             surfaces: surfaces(self.scene.walls()),
             wall_lists: WallLists::new(),
             gravity: self.scene.gravity(),
@@ -247,6 +274,16 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     batch: Vec<Touch<V>>,
 }
 
+/// What a step must rebuild before its forces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Rebuild {
+    None,
+    /// The near list, from the Verlet list.
+    Near,
+    /// The Verlet list from the cells, and the near list from it.
+    Verlet,
+}
+
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, VelocityVerlet<V, S>> {
     /// A builder for `scene` with contact law `law` and time step `dt`.
     #[must_use]
@@ -262,6 +299,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
             integrator: VelocityVerlet::new(),
             dt,
             skin: None,
+            near_skin: None,
             max_overlap: DEFAULT_MAX_OVERLAP,
             impact_speed: None,
             spatial_order: true,
@@ -292,6 +330,18 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     #[must_use]
     pub fn list_len(&self) -> usize {
         self.list.len()
+    }
+
+    /// Pairs in the near list, the part of the Verlet list the force pass measures.
+    #[must_use]
+    pub fn near_list_len(&self) -> usize {
+        self.list.near.len()
+    }
+
+    /// Builds of the near list (one with each Verlet-list build, and in between).
+    #[must_use]
+    pub fn near_rebuilds(&self) -> u64 {
+        self.list.near.builds()
     }
 
     /// The particle–particle law.
@@ -505,13 +555,25 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         Ok(Some(perm))
     }
 
-    fn needs_rebuild(&self, t: f64) -> bool {
-        let skin = self.list.skin();
-        let d = self.list.max_displacement_squared(&self.x).sqrt();
-        if 2.0 * d + self.list.image_drift(&self.boundaries, t) > skin {
-            return true;
+    /// Which list, if any, must be rebuilt before the forces at `t`. One pass over the
+    /// particles measures the displacement since the near build; since the Verlet build a
+    /// particle has moved at most that plus the near list's lag.
+    fn needs_rebuild(&self, t: f64) -> Rebuild {
+        let near = &self.list.near;
+        let d_near = near.max_displacement(&self.x);
+        let d = d_near + near.lag();
+        if 2.0 * d + self.list.image_drift(&self.boundaries, t) > self.list.skin() {
+            return Rebuild::Verlet;
         }
-        !self.surfaces.is_empty() && d + self.wall_lists.max_motion(&self.surfaces, t) > skin
+        if !self.surfaces.is_empty()
+            && d + self.wall_lists.max_motion(&self.surfaces, t) > self.list.skin()
+        {
+            return Rebuild::Verlet;
+        }
+        if 2.0 * d_near + near.image_drift(&self.boundaries, t) > near.skin() {
+            return Rebuild::Near;
+        }
+        Rebuild::None
     }
 
     /// One step of length `dt` from the current time, completing first the previous step
@@ -526,10 +588,16 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 None => integrator.predict(&mut state, dt),
             }
         }
-        if self.needs_rebuild(t) {
+        let rebuild = self.needs_rebuild(t);
+        if rebuild == Rebuild::Verlet {
             self.rebuild(t)?;
-        } else if self.boundaries.lees_edwards.is_some() {
-            self.list.update_shifts(&self.boundaries, t);
+        } else {
+            if self.boundaries.lees_edwards.is_some() {
+                self.list.update_shifts(&self.boundaries, t);
+            }
+            if rebuild == Rebuild::Near {
+                self.list.build_near(&self.x, &self.radius, t);
+            }
         }
         core::mem::swap(&mut self.force, &mut self.prev_force);
         core::mem::swap(&mut self.torque, &mut self.prev_torque);

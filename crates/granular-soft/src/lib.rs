@@ -9,7 +9,9 @@
 //! - [`integrator`]: velocity Verlet, symplectic Euler, Gear's fifth-order
 //!   predictor–corrector behind one [`Integrator`] trait;
 //! - a cell list + Verlet list with a skin (rebuilt when a particle has moved half the skin),
-//!   in compressed rows with per-pair history only for laws that have it; at each rebuild the
+//!   in compressed rows with per-pair history only for laws that have it, and within it a
+//!   near list of the pairs within a thinner skin, the only ones the force pass measures
+//!   (rebuilt from the Verlet list when a particle has moved half of that); at each rebuild the
 //!   engine renumbers its copy of the particles in cell order, keeping the user's numbering
 //!   in everything it shows;
 //! - [`SoftEngine`]: implements [`Engine`](granular_scene::Engine) in 2D and 3D with walls
@@ -46,6 +48,7 @@ pub mod error;
 pub mod impact;
 pub mod integrator;
 pub mod law;
+mod near;
 mod neighbour;
 mod pairs;
 mod reorder;
@@ -53,7 +56,9 @@ pub mod timestep;
 mod walls;
 
 pub use contacts::Contact;
-pub use engine::{DEFAULT_MAX_OVERLAP, SoftEngine, SoftEngineBuilder, SoftStats};
+pub use engine::{
+    DEFAULT_MAX_OVERLAP, DEFAULT_NEAR_SKIN, SoftEngine, SoftEngineBuilder, SoftStats,
+};
 pub use error::SoftError;
 pub use integrator::{Gear5, Integrator, State, SymplecticEuler, VelocityVerlet};
 pub use law::ContactForce;

@@ -1,5 +1,6 @@
 //! Neighbour search: a cell list builds a Verlet list (with a skin) in compressed rows,
-//! rebuilt when some particle has moved more than half the skin.
+//! rebuilt when some particle has moved more than half the skin; the Verlet list builds the
+//! near list (with a thinner skin, [`near`](crate::near)) that the force pass reads.
 //!
 //! Each pair is stored once, in the row of its lower index, with partners sorted, so the
 //! per-contact history of the old list carries over to the new one by a merge. Pairs that
@@ -25,6 +26,7 @@ use granular_core::Vector;
 use granular_scene::Boundaries;
 
 use crate::error::SoftError;
+use crate::near::NearList;
 
 /// Integer image of a pair: `[k_x, k_y, k_z]` periods (the flow component counted against
 /// the sliding offset at the build time).
@@ -69,6 +71,8 @@ pub struct VerletList<V, H> {
     built_at: f64,
     built_offset: f64,
     builds: u64,
+    /// The entries within the near skin: what the force pass reads.
+    pub(crate) near: NearList<V>,
 }
 
 /// Cell grid geometry of one build.
@@ -101,8 +105,8 @@ impl Grid {
 }
 
 impl<V: Vector, H: Copy + Default> VerletList<V, H> {
-    /// An empty list with this skin.
-    pub(crate) fn new(skin: f64) -> Self {
+    /// An empty list with this skin and near skin.
+    pub(crate) fn new(skin: f64, near_skin: f64) -> Self {
         Self {
             skin,
             start: vec![0],
@@ -129,6 +133,7 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             built_at: 0.0,
             built_offset: 0.0,
             builds: 0,
+            near: NearList::new(near_skin),
         }
     }
 
@@ -153,15 +158,6 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
     /// Number of stored pairs.
     pub(crate) fn len(&self) -> usize {
         self.partner.len()
-    }
-
-    /// Largest squared displacement since the last build.
-    pub(crate) fn max_displacement_squared(&self, positions: &[V]) -> f64 {
-        positions
-            .iter()
-            .zip(&self.reference)
-            .map(|(&p, &r)| (p - r).length_squared())
-            .fold(0.0, f64::max)
     }
 
     /// Relative drift of the sliding images since the build (0 without Lees–Edwards).
@@ -411,7 +407,21 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
         self.built_offset = offset;
         self.builds += 1;
         self.update_shifts(b, t);
+        self.build_near(positions, radii, t);
         Ok(())
+    }
+
+    /// Rebuilds the near list from this list at time `t` (its image shifts already at `t`).
+    pub(crate) fn build_near(&mut self, positions: &[V], radii: &[f64], t: f64) {
+        self.near.build(
+            positions,
+            radii,
+            (&self.row, &self.partner, &self.image),
+            &self.shift,
+            &mut self.history_live,
+            &self.reference,
+            t,
+        );
     }
 
     /// The rows of the found pairs: a counting sort by lower index, then each row (a few

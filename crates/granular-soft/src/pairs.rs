@@ -1,4 +1,6 @@
-//! Particle–particle contact forces of one step, in two passes over the Verlet list.
+//! Particle–particle contact forces of one step, in two passes over the near list (the
+//! entries of the Verlet list that can touch before the near list's next build, see
+//! [`near`](crate::near)).
 //!
 //! About half the entries of a dense bed's list touch, in an order no branch predictor can
 //! learn, so a single loop that tests "in contact?" per entry pays a misprediction for about
@@ -81,9 +83,11 @@ where
     };
     let n = c.x.len();
     let (x, radius) = (c.x, &c.radius[..n]);
-    let entries = list.partner.len();
-    let (partner, row) = (&list.partner[..], &list.row[..entries]);
-    let image = &list.image[..entries];
+    // The near list: the entries that can touch (see `near`).
+    let near = &list.near;
+    let entries = near.entry.len();
+    let (entry_of, row) = (&near.entry[..], &near.row[..entries]);
+    let (partner, near_image) = (&near.partner[..entries], &near.image[..entries]);
     // Shift tables indexed by a byte: no bounds check per entry.
     let (Some(shift), Some(velocity_shift)) = (
         list.shift.first_chunk::<IMAGES>(),
@@ -91,10 +95,10 @@ where
     ) else {
         return 0;
     };
+    let image = &list.image[..];
     let history = list.history.as_mut_slice();
-    // Kept for laws without history too (a byte per entry), so that one zip covers all the
-    // entry columns; the build sizes it.
-    list.history_live.resize(entries, true);
+    // Kept for laws without history too (a byte per Verlet entry); the build sizes it.
+    list.history_live.resize(list.partner.len(), true);
     let live = list.history_live.as_mut_slice();
     let mut contacts = 0;
     // Overlaps are compared against the deepest so far by a product, so the division that
@@ -104,16 +108,19 @@ where
     // first pass needs no test for a full batch.
     for base in (0..entries).step_by(BATCH) {
         let block = base..(base + BATCH).min(entries);
-        let columns = row[block.clone()]
+        let columns = entry_of[block.clone()]
             .iter()
+            .zip(&row[block.clone()])
             .zip(&partner[block.clone()])
-            .zip(&image[block.clone()])
-            .zip(&mut live[block.clone()]);
+            .zip(&near_image[block]);
         let mut k = 0;
-        for (entry, (((&i, &j), &img), live)) in block.zip(columns) {
+        for (((&entry, &i), &j), &img) in columns {
             if i as usize >= n || j as usize >= n {
                 continue;
             }
+            let Some(live) = live.get_mut(entry as usize) else {
+                continue;
+            };
             let mut d = x[i as usize] - x[j as usize];
             if PERIODIC {
                 d -= shift[img as usize];
@@ -126,7 +133,7 @@ where
             let touching = r2 <= reach * reach;
             // k < BATCH: the mask only spares the bounds check.
             batch[k % BATCH] = Touch {
-                entry: entry as u32,
+                entry,
                 i,
                 j,
                 live: core::mem::replace(live, touching),

@@ -49,6 +49,27 @@ fn parameters_are_validated_and_named() {
             "{e}"
         );
     }
+    // Skins: not positive, or a near skin thicker than the skin.
+    for (skin, near) in [(0.0, 0.01), (0.1, -0.01), (0.1, f64::NAN), (0.1, 0.2)] {
+        let e = SoftEngine::builder(pair(1.0), law, 1e-4)
+            .skin(skin)
+            .near_skin(near)
+            .build()
+            .unwrap_err();
+        assert!(
+            matches!(e, SoftError::Parameter(_)) && e.to_string().contains("skin"),
+            "{e}"
+        );
+    }
+    let e = SoftEngine::builder(pair(1.0), law, 1e-4)
+        .skin(0.1)
+        .near_skin(0.2)
+        .build()
+        .unwrap_err();
+    assert!(
+        e.to_string().contains("0.2") && e.to_string().contains("0.1"),
+        "{e}"
+    );
 }
 
 #[test]

@@ -1,0 +1,150 @@
+//! The near list: the entries of the Verlet list whose gap was below a thinner skin at its
+//! last build, the only entries the force pass looks at.
+//!
+//! A Verlet list needs a skin thick enough that rebuilding it from the cells (the costly
+//! part: sorting into cells, testing ~6 candidates per stored pair, carrying histories) is
+//! rare; but then about half its entries are apart, and the force pass pays for measuring
+//! them every step. The near list is a Verlet list of the Verlet list: rebuilt from it by one
+//! flat pass when some particle has moved half the near skin, it holds the entries that can
+//! touch before then. The argument is the Verlet list's own, one level down: a pair whose gap
+//! exceeded the near skin at the near build cannot touch until the two have moved that far
+//! together, and the engine rebuilds the near list before any particle has moved half of
+//! it. Nothing is approximated: the force pass sees every touching pair.
+//!
+//! Displacements are measured once per step, from the near build's positions; the Verlet
+//! list's own criterion uses them plus the largest displacement between its build and the
+//! near build (the triangle inequality), so one pass over the particles serves both.
+
+use granular_core::Vector;
+use granular_scene::Boundaries;
+
+/// The entries of a Verlet list within the near skin, with their particles and image
+/// (copied, so the force pass streams through them).
+#[derive(Debug, Clone)]
+pub(crate) struct NearList<V> {
+    /// Near skin: an entry is kept when its gap is below it.
+    skin: f64,
+    /// The Verlet-list entry of each near entry, increasing.
+    pub(crate) entry: Vec<u32>,
+    pub(crate) row: Vec<u32>,
+    pub(crate) partner: Vec<u32>,
+    pub(crate) image: Vec<u8>,
+    /// Positions at the near build.
+    reference: Vec<V>,
+    built_at: f64,
+    /// Largest displacement between the Verlet list's build and this one.
+    lag: f64,
+    builds: u64,
+}
+
+impl<V: Vector> NearList<V> {
+    /// An empty near list with near skin `skin`.
+    pub(crate) fn new(skin: f64) -> Self {
+        Self {
+            skin,
+            entry: Vec::new(),
+            row: Vec::new(),
+            partner: Vec::new(),
+            image: Vec::new(),
+            reference: Vec::new(),
+            built_at: 0.0,
+            lag: 0.0,
+            builds: 0,
+        }
+    }
+
+    /// The near skin.
+    pub(crate) fn skin(&self) -> f64 {
+        self.skin
+    }
+
+    /// Number of near builds.
+    pub(crate) fn builds(&self) -> u64 {
+        self.builds
+    }
+
+    /// Number of near entries.
+    pub(crate) fn len(&self) -> usize {
+        self.entry.len()
+    }
+
+    /// Largest displacement since the near build.
+    pub(crate) fn max_displacement(&self, positions: &[V]) -> f64 {
+        positions
+            .iter()
+            .zip(&self.reference)
+            .map(|(&p, &r)| (p - r).length_squared())
+            .fold(0.0, f64::max)
+            .sqrt()
+    }
+
+    /// Largest displacement between the Verlet list's build and the near build.
+    pub(crate) fn lag(&self) -> f64 {
+        self.lag
+    }
+
+    /// Relative drift of the sliding images since the near build (0 without Lees–Edwards).
+    pub(crate) fn image_drift(&self, b: &Boundaries<V>, t: f64) -> f64 {
+        match b.lees_edwards {
+            Some(le) => {
+                (le.shear_rate * b.lengths().get(le.gradient_axis) * (t - self.built_at)).abs()
+            }
+            None => 0.0,
+        }
+    }
+
+    /// Rebuilds from the Verlet list's columns at time `t`: `shift` holds the image shifts
+    /// at `t`, `verlet_reference` the positions at the Verlet build. Entries left out are
+    /// apart, so their stored histories are marked stale in `live`.
+    #[allow(clippy::too_many_arguments)]
+    pub(crate) fn build(
+        &mut self,
+        positions: &[V],
+        radii: &[f64],
+        columns: (&[u32], &[u32], &[u8]),
+        shift: &[V],
+        live: &mut [bool],
+        verlet_reference: &[V],
+        t: f64,
+    ) {
+        let (row, partner, image) = columns;
+        self.entry.clear();
+        self.row.clear();
+        self.partner.clear();
+        self.image.clear();
+        let entries = row.iter().zip(partner).zip(image).zip(live.iter_mut());
+        for (p, (((&i, &j), &img), live)) in entries.enumerate() {
+            let (Some(&xi), Some(&xj), Some(&ri), Some(&rj), Some(&s)) = (
+                positions.get(i as usize),
+                positions.get(j as usize),
+                radii.get(i as usize),
+                radii.get(j as usize),
+                shift.get(img as usize),
+            ) else {
+                continue;
+            };
+            let reach = ri + rj + self.skin;
+            // A NaN separation is kept: the force pass then ignores it and the run's
+            // finiteness check reports the particle.
+            let d = xi - xj - s;
+            if d.length_squared() < reach * reach || d.length_squared().is_nan() {
+                self.entry.push(p as u32);
+                self.row.push(i);
+                self.partner.push(j);
+                self.image.push(img);
+            } else {
+                *live = false;
+            }
+        }
+        self.reference.clear();
+        self.reference.extend_from_slice(positions);
+        self.lag = positions
+            .iter()
+            .zip(verlet_reference)
+            .map(|(&p, &r)| (p - r).length_squared())
+            .fold(0.0, f64::max)
+            .sqrt();
+        self.built_at = t;
+        self.builds += 1;
+    }
+}
