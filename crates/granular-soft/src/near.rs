@@ -18,17 +18,30 @@
 use granular_core::Vector;
 use granular_scene::Boundaries;
 
-/// The entries of a Verlet list within the near skin, with their particles and image
-/// (copied, so the force pass streams through them).
+/// Entries per block of a near build (a power of two: the index into a block's scratch
+/// then needs no bounds check).
+const BLOCK: usize = 4096;
+
+/// A near entry: its Verlet-list entry, its two particles and image, in one 16-byte record
+/// so that the force pass streams through them.
+#[derive(Debug, Clone, Copy, Default)]
+#[repr(C)]
+pub(crate) struct NearPair {
+    pub(crate) entry: u32,
+    pub(crate) i: u32,
+    pub(crate) j: u32,
+    pub(crate) image: u8,
+}
+
+/// The entries of a Verlet list within the near skin.
 #[derive(Debug, Clone)]
 pub(crate) struct NearList<V> {
     /// Near skin: an entry is kept when its gap is below it.
     skin: f64,
-    /// The Verlet-list entry of each near entry, increasing.
-    pub(crate) entry: Vec<u32>,
-    pub(crate) row: Vec<u32>,
-    pub(crate) partner: Vec<u32>,
-    pub(crate) image: Vec<u8>,
+    /// The near entries, in increasing order of their Verlet-list entry.
+    pub(crate) pairs: Vec<NearPair>,
+    // Scratch of a build: one block's entries, kept ones first.
+    block: Vec<NearPair>,
     /// Positions at the near build.
     reference: Vec<V>,
     built_at: f64,
@@ -42,10 +55,8 @@ impl<V: Vector> NearList<V> {
     pub(crate) fn new(skin: f64) -> Self {
         Self {
             skin,
-            entry: Vec::new(),
-            row: Vec::new(),
-            partner: Vec::new(),
-            image: Vec::new(),
+            pairs: Vec::new(),
+            block: Vec::new(),
             reference: Vec::new(),
             built_at: 0.0,
             lag: 0.0,
@@ -65,7 +76,7 @@ impl<V: Vector> NearList<V> {
 
     /// Number of near entries.
     pub(crate) fn len(&self) -> usize {
-        self.entry.len()
+        self.pairs.len()
     }
 
     /// Largest displacement since the near build.
@@ -97,6 +108,7 @@ impl<V: Vector> NearList<V> {
     /// at `t`, `verlet_reference` the positions at the Verlet build. Entries left out are
     /// apart, so their stored histories are marked stale in `live`.
     #[allow(clippy::too_many_arguments)]
+    #[inline(never)]
     pub(crate) fn build(
         &mut self,
         positions: &[V],
@@ -108,33 +120,50 @@ impl<V: Vector> NearList<V> {
         t: f64,
     ) {
         let (row, partner, image) = columns;
-        self.entry.clear();
-        self.row.clear();
-        self.partner.clear();
-        self.image.clear();
-        let entries = row.iter().zip(partner).zip(image).zip(live.iter_mut());
-        for (p, (((&i, &j), &img), live)) in entries.enumerate() {
-            let (Some(&xi), Some(&xj), Some(&ri), Some(&rj), Some(&s)) = (
-                positions.get(i as usize),
-                positions.get(j as usize),
-                radii.get(i as usize),
-                radii.get(j as usize),
-                shift.get(img as usize),
-            ) else {
-                continue;
-            };
-            let reach = ri + rj + self.skin;
-            // A NaN separation is kept: the force pass then ignores it and the run's
-            // finiteness check reports the particle.
-            let d = xi - xj - s;
-            if d.length_squared() < reach * reach || d.length_squared().is_nan() {
-                self.entry.push(p as u32);
-                self.row.push(i);
-                self.partner.push(j);
-                self.image.push(img);
-            } else {
-                *live = false;
+        let entries = row
+            .len()
+            .min(partner.len())
+            .min(image.len())
+            .min(live.len());
+        let n = positions.len().min(radii.len());
+        let (x, radii) = (&positions[..n], &radii[..n]);
+        self.pairs.clear();
+        self.block.resize(BLOCK, NearPair::default());
+        let Some(block) = self.block.first_chunk_mut::<BLOCK>() else {
+            return;
+        };
+        // Blocks of entries, compacted without a branch (about three entries in four stay,
+        // in no order a branch predictor learns): every entry is written at the end of the
+        // block's kept ones, which advances only for a kept entry.
+        for base in (0..entries).step_by(BLOCK) {
+            let run = base..(base + BLOCK).min(entries);
+            let columns = row[run.clone()]
+                .iter()
+                .zip(&partner[run.clone()])
+                .zip(&image[run.clone()])
+                .zip(&mut live[run.clone()]);
+            let mut k = 0;
+            for (p, (((&i, &j), &img), live)) in run.zip(columns) {
+                let (iu, ju) = (i as usize, j as usize);
+                let (Some(&s), true) = (shift.get(img as usize), iu < n && ju < n) else {
+                    continue;
+                };
+                let reach = radii[iu] + radii[ju] + self.skin;
+                let r2 = (x[iu] - x[ju] - s).length_squared();
+                // A NaN separation is kept: the force pass then ignores it and the run's
+                // finiteness check reports the particle.
+                let keep = r2 < reach * reach || r2.is_nan();
+                block[k % BLOCK] = NearPair {
+                    entry: p as u32,
+                    i,
+                    j,
+                    image: img,
+                };
+                // Left out, the pair is apart: its stored history is stale.
+                *live &= keep;
+                k += usize::from(keep);
             }
+            self.pairs.extend_from_slice(&block[..k]);
         }
         self.reference.clear();
         self.reference.extend_from_slice(positions);

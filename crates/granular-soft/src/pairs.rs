@@ -17,6 +17,7 @@
 use granular_core::{Spin, Vector};
 
 use crate::law::{ContactForce, Kinematics, PairProperties};
+use crate::near::NearPair;
 use crate::neighbour::{IMAGES, VerletList};
 
 /// List entries per block: the first pass measures a block, the second runs the law over
@@ -84,10 +85,8 @@ where
     let n = c.x.len();
     let (x, radius) = (c.x, &c.radius[..n]);
     // The near list: the entries that can touch (see `near`).
-    let near = &list.near;
-    let entries = near.entry.len();
-    let (entry_of, row) = (&near.entry[..], &near.row[..entries]);
-    let (partner, near_image) = (&near.partner[..entries], &near.image[..entries]);
+    let near = &list.near.pairs;
+    let entries = near.len();
     // Shift tables indexed by a byte: no bounds check per entry.
     let (Some(shift), Some(velocity_shift)) = (
         list.shift.first_chunk::<IMAGES>(),
@@ -108,13 +107,14 @@ where
     // first pass needs no test for a full batch.
     for base in (0..entries).step_by(BATCH) {
         let block = base..(base + BATCH).min(entries);
-        let columns = entry_of[block.clone()]
-            .iter()
-            .zip(&row[block.clone()])
-            .zip(&partner[block.clone()])
-            .zip(&near_image[block]);
         let mut k = 0;
-        for (((&entry, &i), &j), &img) in columns {
+        for &NearPair {
+            entry,
+            i,
+            j,
+            image: img,
+        } in &near[block]
+        {
             if i as usize >= n || j as usize >= n {
                 continue;
             }
