@@ -19,7 +19,7 @@ use crate::walls::{Surface, WallLists, surfaces};
 pub const DEFAULT_MAX_OVERLAP: f64 = 0.3;
 
 /// Default near skin, as a fraction of the skin (see [`SoftEngineBuilder::near_skin`]).
-pub const DEFAULT_NEAR_SKIN: f64 = 0.25;
+pub const DEFAULT_NEAR_SKIN: f64 = 0.1;
 
 /// What one `advance_to` did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -177,6 +177,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         }
         let n = p.len();
         let zero_w = S::store_omega::<V>(V::Angular::default());
+        let uniform = uniform(p.radii(), p.inv_masses());
         let mut engine = SoftEngine {
             x: p.positions().to_vec(),
             v: p.velocities().to_vec(),
@@ -209,6 +210,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             user_force: Vec::new(),
             user_torque: Vec::new(),
             batch: Vec::new(),
+            uniform,
         };
         engine.rebuild(0.0)?;
         // The initial evaluation advances no history (dt = 0).
@@ -272,6 +274,8 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     user_torque: Vec<S::Omega<V>>,
     // Scratch of the two-pass pair forces.
     batch: Vec<Touch<V>>,
+    // The radius and inverse mass of every particle when they are all alike (bitwise).
+    uniform: Option<(f64, f64)>,
 }
 
 /// What a step must rebuild before its forces.
@@ -424,6 +428,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             w: &self.w[..n],
             radius: &self.radius[..n],
             inv_mass: &self.inv_mass[..n],
+            uniform: self.uniform,
         };
         contacts::contacts(
             &columns,
@@ -624,12 +629,19 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             self.torque.iter_mut().for_each(|w| *w = zero_w);
         }
         let mut worst = Worst::default();
-        let contacts = if self.boundaries.lees_edwards.is_some() {
-            self.pair_forces::<true, true>(&mut worst, dt)
-        } else if self.boundaries.any_periodic() {
-            self.pair_forces::<true, false>(&mut worst, dt)
-        } else {
-            self.pair_forces::<false, false>(&mut worst, dt)
+        let uniform = self.uniform.is_some();
+        let contacts = match (self.boundaries.lees_edwards.is_some(), uniform) {
+            (true, false) => self.pair_forces::<true, true, false>(&mut worst, dt),
+            (true, true) => self.pair_forces::<true, true, true>(&mut worst, dt),
+            (false, _) if !self.boundaries.any_periodic() => {
+                if uniform {
+                    self.pair_forces::<false, false, true>(&mut worst, dt)
+                } else {
+                    self.pair_forces::<false, false, false>(&mut worst, dt)
+                }
+            }
+            (false, false) => self.pair_forces::<true, false, false>(&mut worst, dt),
+            (false, true) => self.pair_forces::<true, false, true>(&mut worst, dt),
         };
         let wall_contacts = if self.surfaces.is_empty() {
             0
@@ -662,7 +674,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
 
     /// The hot loop: the particle–particle forces (see [`pairs`](crate::pairs)).
     #[inline(never)]
-    fn pair_forces<const PERIODIC: bool, const SHEARED: bool>(
+    fn pair_forces<const PERIODIC: bool, const SHEARED: bool, const UNIFORM: bool>(
         &mut self,
         worst: &mut Worst,
         dt: f64,
@@ -674,12 +686,13 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             w: &self.w[..n],
             radius: &self.radius[..n],
             inv_mass: &self.inv_mass[..n],
+            uniform: self.uniform,
         };
         let mut sums = Sums {
             force: &mut self.force[..n],
             torque: &mut self.torque[..n],
         };
-        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED>(
+        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED, UNIFORM>(
             &columns,
             &mut sums,
             &mut self.list,
@@ -830,6 +843,13 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             ..self.last
         })
     }
+}
+
+/// The radius and inverse mass all particles share, if they do (bitwise).
+fn uniform(radii: &[f64], inv_masses: &[f64]) -> Option<(f64, f64)> {
+    let (&a, &w) = (radii.first()?, inv_masses.first()?);
+    let same = |x: &[f64], y: f64| x.iter().all(|v| v.to_bits() == y.to_bits());
+    (same(radii, a) && same(inv_masses, w)).then_some((a, w))
 }
 
 /// `user[order[k]] = internal[k]`: a column back into the scene's order.

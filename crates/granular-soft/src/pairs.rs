@@ -47,6 +47,8 @@ pub(crate) struct Columns<'a, V: Vector, S: Spin> {
     pub(crate) w: &'a [S::Omega<V>],
     pub(crate) radius: &'a [f64],
     pub(crate) inv_mass: &'a [f64],
+    /// The radius and inverse mass every particle has, when they are all alike.
+    pub(crate) uniform: Option<(f64, f64)>,
 }
 
 /// The columns the contact forces add into.
@@ -60,10 +62,11 @@ pub(crate) struct Sums<'a, V: Vector, S: Spin> {
 /// number of contacts.
 ///
 /// `PERIODIC`: pairs may meet through a periodic image (their separation is shifted);
-/// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too.
-/// `batch` is scratch space.
+/// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too;
+/// `UNIFORM`: every particle has the radius and inverse mass of `c.uniform` (a monodisperse
+/// bed), so no contact loads them. `batch` is scratch space.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool>(
+pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool, const UNIFORM: bool>(
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
     list: &mut VerletList<V, L::History>,
@@ -84,6 +87,7 @@ where
     };
     let n = c.x.len();
     let (x, radius) = (c.x, &c.radius[..n]);
+    let (a, _) = c.uniform.unwrap_or_default();
     // The near list: the entries that can touch (see `near`).
     let near = &list.near.pairs;
     let entries = near.len();
@@ -125,7 +129,11 @@ where
             if PERIODIC {
                 d -= shift[img as usize];
             }
-            let reach = radius[i as usize] + radius[j as usize];
+            let reach = if UNIFORM {
+                a + a
+            } else {
+                radius[i as usize] + radius[j as usize]
+            };
             let r2 = d.length_squared();
             // Exactly touching counts as contact (θ(0) = 1): a collision that starts on a
             // step then feels its dashpot from the start. (A NaN separation touches nothing;
@@ -142,7 +150,7 @@ where
             };
             k += usize::from(touching);
         }
-        contacts += touching_forces::<V, S, L, SHEARED>(
+        contacts += touching_forces::<V, S, L, SHEARED, UNIFORM>(
             &batch[..k],
             c,
             sums,
@@ -162,7 +170,13 @@ where
 /// added to both particles.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: bool>(
+fn touching_forces<
+    V: Vector,
+    S: Spin,
+    L: ContactForce<V, S>,
+    const SHEARED: bool,
+    const UNIFORM: bool,
+>(
     batch: &[Touch<V>],
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
@@ -179,6 +193,7 @@ fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: boo
     let n = c.x.len();
     let (v, w, radius, inv_mass) = (&c.v[..n], &c.w[..n], &c.radius[..n], &c.inv_mass[..n]);
     let (force, torque) = (&mut sums.force[..n], &mut sums.torque[..n]);
+    let (a, inv_m) = c.uniform.unwrap_or_default();
     let mut contacts = 0;
     for t in batch {
         let (i, j, entry) = (t.i as usize, t.j as usize, t.entry as usize);
@@ -194,10 +209,20 @@ fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: boo
             *h = L::History::default();
         }
 
-        let (ri, rj) = (radius[i], radius[j]);
+        // The same arithmetic either way, so a monodisperse bed gives bitwise the forces of
+        // the general path.
+        let (ri, rj) = if UNIFORM {
+            (a, a)
+        } else {
+            (radius[i], radius[j])
+        };
         let reach = ri + rj;
         let r2 = t.r2;
-        let sum = inv_mass[i] + inv_mass[j];
+        let sum = if UNIFORM {
+            inv_m + inv_m
+        } else {
+            inv_mass[i] + inv_mass[j]
+        };
         // Rare: an immovable pair (Σ 1/m = 0) or coinciding centres (r = 0).
         if sum * r2 <= 0.0 {
             if r2 <= 0.0 && sum > 0.0 {
