@@ -55,9 +55,10 @@ fn the_monodisperse_path_is_bitwise_the_general_one() {
     let (a, b) = (alike.particles(), mixed.particles());
     assert_eq!(a.len() + 1, b.len());
     for k in 0..a.len() {
-        let same = a.positions()[k].to_array() == b.positions()[k].to_array()
-            && a.velocities()[k].to_array() == b.velocities()[k].to_array()
-            && a.omega(k).to_array() == b.omega(k).to_array();
+        let bits = |v: DVec3| v.to_array().map(f64::to_bits);
+        let same = bits(a.positions()[k]) == bits(b.positions()[k])
+            && bits(a.velocities()[k]) == bits(b.velocities()[k])
+            && bits(a.omega(k)) == bits(b.omega(k));
         assert!(same, "particle {k} differs");
     }
     // The far particle never moved.
