@@ -46,6 +46,11 @@ fn run(extra: bool) -> Scene<DVec3, Spinning> {
         most = most.max(engine.last_step().contacts);
     }
     assert!(most > 50 && engine.rebuilds() > 2, "{most} contacts");
+    eprintln!(
+        "{} spheres, up to {most} contacts, {} rebuilds",
+        engine.scene().particles().len(),
+        engine.rebuilds()
+    );
     engine.scene().clone()
 }
 
