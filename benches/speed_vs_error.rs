@@ -96,6 +96,15 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         )
         .into());
     }
+    // The docs section and the plot hold every method: writing them from some sections
+    // would drop the others' tables.
+    if write_docs && sections.iter().any(|(name, _)| !wanted.contains(name)) {
+        return Err(format!(
+            "--write-docs regenerates the whole section and plot; --only {only:?} would drop \
+             the other methods' tables (run without --only, or without --write-docs)"
+        )
+        .into());
+    }
     let mut output = Output::default();
     output.markdown.push_str(INTRO);
     let (result, timing) = timed(|| -> Result<(), String> {
@@ -131,7 +140,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
 }
 
 const INTRO: &str = "Regenerate with `cargo run --release -p granular-benches --bin speed_vs_error -- \
---write-docs` (a few minutes on one core; `--only events,soft,…` for some sections). Times \
+--write-docs` (a few minutes on one core; `--only events,soft,…` for some sections, without `--write-docs`). Times \
 are the thread's CPU time unless marked wall. Plot: docs/img/speed_vs_error.svg (error \
 against CPU seconds, one series per method).\n\n![error against time](img/speed_vs_error.svg)\n";
 
