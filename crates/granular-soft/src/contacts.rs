@@ -7,9 +7,9 @@
 
 use granular_core::{Spin, Vector};
 
-use crate::law::{ContactForce, Kinematics, PairProperties};
+use crate::law::{ContactForce, PairProperties};
 use crate::neighbour::VerletList;
-use crate::pairs::{Columns, kinematics};
+use crate::pairs::{Columns, coinciding_kinematics, kinematics};
 
 /// One particle–particle contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -85,15 +85,8 @@ where
             }
             (normal, reach - r, law.force(&kin, &mut history, 0.0))
         } else {
-            // As the force pass: full overlap along x̂, no rate, no slip.
-            let kin = Kinematics {
-                normal: V::unit(0),
-                overlap: reach,
-                rate: 0.0,
-                tangential_velocity: V::ZERO,
-                relative_spin: V::Angular::default(),
-                pair,
-            };
+            // As the force pass: full overlap along x̂.
+            let kin = coinciding_kinematics(reach, pair);
             (V::unit(0), reach, law.force(&kin, &mut history, 0.0))
         };
         found.push(Contact {

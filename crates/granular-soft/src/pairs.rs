@@ -314,20 +314,29 @@ fn coinciding<V: Vector, S: Spin, L: ContactForce<V, S>>(
     fi: &mut V,
     fj: &mut V,
 ) {
-    let kin = Kinematics {
+    let kin = coinciding_kinematics(
+        reach,
+        PairProperties {
+            effective_mass: 1.0 / sum,
+            effective_radius: ri * rj / reach,
+        },
+    );
+    let f = V::unit(0) * law.force(&kin, hist, dt).normal;
+    *fi += f;
+    *fj -= f;
+}
+
+/// The kinematics of two coinciding centres: full overlap along the fixed x̂ axis, no rate,
+/// no slip.
+pub(crate) fn coinciding_kinematics<V: Vector>(reach: f64, pair: PairProperties) -> Kinematics<V> {
+    Kinematics {
         normal: V::unit(0),
         overlap: reach,
         rate: 0.0,
         tangential_velocity: V::ZERO,
         relative_spin: V::Angular::default(),
-        pair: PairProperties {
-            effective_mass: 1.0 / sum,
-            effective_radius: ri * rj / reach,
-        },
-    };
-    let f = V::unit(0) * law.force(&kin, hist, dt).normal;
-    *fi += f;
-    *fj -= f;
+        pair,
+    }
 }
 
 /// Contact kinematics from the normal, the overlap, the relative velocity of the centres
