@@ -18,6 +18,9 @@ use crate::walls::{Surface, WallLists, surfaces};
 /// [`SoftError::OverlapTooLarge`].
 pub const DEFAULT_MAX_OVERLAP: f64 = 0.3;
 
+/// Default near skin, as a fraction of the skin (see [`SoftEngineBuilder::near_skin`]).
+pub const DEFAULT_NEAR_SKIN: f64 = 0.1;
+
 /// What one `advance_to` did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 pub struct SoftStats {
@@ -42,6 +45,7 @@ pub struct SoftEngineBuilder<V: ParryVector, S: Spin, L: ContactForce<V, S>, I> 
     integrator: I,
     dt: f64,
     skin: Option<f64>,
+    near_skin: Option<f64>,
     max_overlap: f64,
     impact_speed: Option<f64>,
     spatial_order: bool,
@@ -71,6 +75,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             integrator,
             dt: self.dt,
             skin: self.skin,
+            near_skin: self.near_skin,
             max_overlap: self.max_overlap,
             impact_speed: self.impact_speed,
             spatial_order: self.spatial_order,
@@ -81,6 +86,17 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     #[must_use]
     pub fn skin(mut self, skin: f64) -> Self {
         self.skin = Some(skin);
+        self
+    }
+
+    /// Near skin (default [`DEFAULT_NEAR_SKIN`] × the skin). The force pass measures only
+    /// the list entries whose gap was below the near skin when the near list was last
+    /// built from the Verlet list, which happens when some particle has moved half of it;
+    /// every touching pair is still found. Equal to the skin, the force pass measures every
+    /// entry of the Verlet list at every step.
+    #[must_use]
+    pub fn near_skin(mut self, near_skin: f64) -> Self {
+        self.near_skin = Some(near_skin);
         self
     }
 
@@ -116,7 +132,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     /// of the initial state.
     ///
     /// # Errors
-    /// dt ≤ 0 or non-finite, a negative skin, dt > t_c/5 for the stiffest contact of the
+    /// dt ≤ 0 or non-finite, a skin or near skin not positive, a near skin thicker than the
+    /// skin, dt > t_c/5 for the stiffest contact of the
     /// scene, a periodic box shorter than three cut-offs, or an initial overlap beyond the
     /// allowed fraction.
     pub fn build(self) -> Result<SoftEngine<V, S, L, I>, SoftError> {
@@ -127,6 +144,16 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             Some(s) => params::positive("skin", s)?,
             None => (0.4 * max_r).max(f64::MIN_POSITIVE),
         };
+        let near_skin = match self.near_skin {
+            Some(s) => params::positive("near skin", s)?,
+            None => DEFAULT_NEAR_SKIN * skin,
+        };
+        if near_skin > skin {
+            return Err(granular_core::ParameterError::Inconsistent {
+                what: format!("near skin {near_skin} must not exceed the skin {skin}"),
+            }
+            .into());
+        }
         if self.max_overlap.is_nan() || self.max_overlap <= 0.0 {
             return Err(granular_core::ParameterError::NotPositive {
                 name: "maximum overlap fraction",
@@ -150,6 +177,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         }
         let n = p.len();
         let zero_w = S::store_omega::<V>(V::Angular::default());
+        let uniform = uniform(p.radii(), p.inv_masses());
         let mut engine = SoftEngine {
             x: p.positions().to_vec(),
             v: p.velocities().to_vec(),
@@ -161,7 +189,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             torque: vec![zero_w; n],
             prev_force: vec![V::ZERO; n],
             prev_torque: vec![zero_w; n],
-            list: VerletList::new(skin),
+            list: VerletList::new(skin, near_skin),
             surfaces: surfaces(self.scene.walls()),
             wall_lists: WallLists::new(),
             gravity: self.scene.gravity(),
@@ -182,6 +210,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             user_force: Vec::new(),
             user_torque: Vec::new(),
             batch: Vec::new(),
+            uniform,
         };
         engine.rebuild(0.0)?;
         // The initial evaluation advances no history (dt = 0).
@@ -245,6 +274,18 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     user_torque: Vec<S::Omega<V>>,
     // Scratch of the two-pass pair forces.
     batch: Vec<Touch<V>>,
+    // The radius and inverse mass of every particle when they are all alike (bitwise).
+    uniform: Option<(f64, f64)>,
+}
+
+/// What a step must rebuild before its forces.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Rebuild {
+    None,
+    /// The near list, from the Verlet list.
+    Near,
+    /// The Verlet list from the cells, and the near list from it.
+    Verlet,
 }
 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, VelocityVerlet<V, S>> {
@@ -262,6 +303,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
             integrator: VelocityVerlet::new(),
             dt,
             skin: None,
+            near_skin: None,
             max_overlap: DEFAULT_MAX_OVERLAP,
             impact_speed: None,
             spatial_order: true,
@@ -292,6 +334,18 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     #[must_use]
     pub fn list_len(&self) -> usize {
         self.list.len()
+    }
+
+    /// Pairs in the near list, the part of the Verlet list the force pass measures.
+    #[must_use]
+    pub fn near_list_len(&self) -> usize {
+        self.list.near.len()
+    }
+
+    /// Builds of the near list (one with each Verlet-list build, and in between).
+    #[must_use]
+    pub fn near_rebuilds(&self) -> u64 {
+        self.list.near.builds()
     }
 
     /// The particle–particle law.
@@ -374,6 +428,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             w: &self.w[..n],
             radius: &self.radius[..n],
             inv_mass: &self.inv_mass[..n],
+            uniform: self.uniform,
         };
         contacts::contacts(
             &columns,
@@ -505,13 +560,25 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         Ok(Some(perm))
     }
 
-    fn needs_rebuild(&self, t: f64) -> bool {
-        let skin = self.list.skin();
-        let d = self.list.max_displacement_squared(&self.x).sqrt();
-        if 2.0 * d + self.list.image_drift(&self.boundaries, t) > skin {
-            return true;
+    /// Which list, if any, must be rebuilt before the forces at `t`. One pass over the
+    /// particles measures the displacement since the near build; since the Verlet build a
+    /// particle has moved at most that plus the near list's lag.
+    fn needs_rebuild(&self, t: f64) -> Rebuild {
+        let near = &self.list.near;
+        let d_near = near.max_displacement(&self.x);
+        let d = d_near + near.lag();
+        if 2.0 * d + self.list.image_drift(&self.boundaries, t) > self.list.skin() {
+            return Rebuild::Verlet;
         }
-        !self.surfaces.is_empty() && d + self.wall_lists.max_motion(&self.surfaces, t) > skin
+        if !self.surfaces.is_empty()
+            && d + self.wall_lists.max_motion(&self.surfaces, t) > self.list.skin()
+        {
+            return Rebuild::Verlet;
+        }
+        if 2.0 * d_near + near.image_drift(&self.boundaries, t) > near.skin() {
+            return Rebuild::Near;
+        }
+        Rebuild::None
     }
 
     /// One step of length `dt` from the current time, completing first the previous step
@@ -526,10 +593,16 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 None => integrator.predict(&mut state, dt),
             }
         }
-        if self.needs_rebuild(t) {
+        let rebuild = self.needs_rebuild(t);
+        if rebuild == Rebuild::Verlet {
             self.rebuild(t)?;
-        } else if self.boundaries.lees_edwards.is_some() {
-            self.list.update_shifts(&self.boundaries, t);
+        } else {
+            if self.boundaries.lees_edwards.is_some() {
+                self.list.update_shifts(&self.boundaries, t);
+            }
+            if rebuild == Rebuild::Near {
+                self.list.build_near(&self.x, &self.radius, t);
+            }
         }
         core::mem::swap(&mut self.force, &mut self.prev_force);
         core::mem::swap(&mut self.torque, &mut self.prev_torque);
@@ -556,12 +629,19 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             self.torque.iter_mut().for_each(|w| *w = zero_w);
         }
         let mut worst = Worst::default();
-        let contacts = if self.boundaries.lees_edwards.is_some() {
-            self.pair_forces::<true, true>(&mut worst, dt)
-        } else if self.boundaries.any_periodic() {
-            self.pair_forces::<true, false>(&mut worst, dt)
-        } else {
-            self.pair_forces::<false, false>(&mut worst, dt)
+        let uniform = self.uniform.is_some();
+        let contacts = match (self.boundaries.lees_edwards.is_some(), uniform) {
+            (true, false) => self.pair_forces::<true, true, false>(&mut worst, dt),
+            (true, true) => self.pair_forces::<true, true, true>(&mut worst, dt),
+            (false, _) if !self.boundaries.any_periodic() => {
+                if uniform {
+                    self.pair_forces::<false, false, true>(&mut worst, dt)
+                } else {
+                    self.pair_forces::<false, false, false>(&mut worst, dt)
+                }
+            }
+            (false, false) => self.pair_forces::<true, false, false>(&mut worst, dt),
+            (false, true) => self.pair_forces::<true, false, true>(&mut worst, dt),
         };
         let wall_contacts = if self.surfaces.is_empty() {
             0
@@ -594,7 +674,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
 
     /// The hot loop: the particle–particle forces (see [`pairs`](crate::pairs)).
     #[inline(never)]
-    fn pair_forces<const PERIODIC: bool, const SHEARED: bool>(
+    fn pair_forces<const PERIODIC: bool, const SHEARED: bool, const UNIFORM: bool>(
         &mut self,
         worst: &mut Worst,
         dt: f64,
@@ -606,12 +686,13 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             w: &self.w[..n],
             radius: &self.radius[..n],
             inv_mass: &self.inv_mass[..n],
+            uniform: self.uniform,
         };
         let mut sums = Sums {
             force: &mut self.force[..n],
             torque: &mut self.torque[..n],
         };
-        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED>(
+        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED, UNIFORM>(
             &columns,
             &mut sums,
             &mut self.list,
@@ -762,6 +843,13 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             ..self.last
         })
     }
+}
+
+/// The radius and inverse mass all particles share, if they do (bitwise).
+fn uniform(radii: &[f64], inv_masses: &[f64]) -> Option<(f64, f64)> {
+    let (&a, &w) = (radii.first()?, inv_masses.first()?);
+    let same = |x: &[f64], y: f64| x.iter().all(|v| v.to_bits() == y.to_bits());
+    (same(radii, a) && same(inv_masses, w)).then_some((a, w))
 }
 
 /// `user[order[k]] = internal[k]`: a column back into the scene's order.

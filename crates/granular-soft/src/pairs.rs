@@ -1,4 +1,6 @@
-//! Particle–particle contact forces of one step, in two passes over the Verlet list.
+//! Particle–particle contact forces of one step, in two passes over the near list (the
+//! entries of the Verlet list that can touch before the near list's next build, see
+//! [`near`](crate::near)).
 //!
 //! About half the entries of a dense bed's list touch, in an order no branch predictor can
 //! learn, so a single loop that tests "in contact?" per entry pays a misprediction for about
@@ -15,6 +17,7 @@
 use granular_core::{Spin, Vector};
 
 use crate::law::{ContactForce, Kinematics, PairProperties};
+use crate::near::NearPair;
 use crate::neighbour::{IMAGES, VerletList};
 
 /// List entries per block: the first pass measures a block, the second runs the law over
@@ -44,6 +47,8 @@ pub(crate) struct Columns<'a, V: Vector, S: Spin> {
     pub(crate) w: &'a [S::Omega<V>],
     pub(crate) radius: &'a [f64],
     pub(crate) inv_mass: &'a [f64],
+    /// The radius and inverse mass every particle has, when they are all alike.
+    pub(crate) uniform: Option<(f64, f64)>,
 }
 
 /// The columns the contact forces add into.
@@ -57,10 +62,11 @@ pub(crate) struct Sums<'a, V: Vector, S: Spin> {
 /// number of contacts.
 ///
 /// `PERIODIC`: pairs may meet through a periodic image (their separation is shifted);
-/// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too.
-/// `batch` is scratch space.
+/// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too;
+/// `UNIFORM`: every particle has the radius and inverse mass of `c.uniform` (a monodisperse
+/// bed), so no contact loads them. `batch` is scratch space.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool>(
+pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool, const UNIFORM: bool>(
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
     list: &mut VerletList<V, L::History>,
@@ -81,9 +87,10 @@ where
     };
     let n = c.x.len();
     let (x, radius) = (c.x, &c.radius[..n]);
-    let entries = list.partner.len();
-    let (partner, row) = (&list.partner[..], &list.row[..entries]);
-    let image = &list.image[..entries];
+    let (a, _) = c.uniform.unwrap_or_default();
+    // The near list: the entries that can touch (see `near`).
+    let near = &list.near.pairs;
+    let entries = near.len();
     // Shift tables indexed by a byte: no bounds check per entry.
     let (Some(shift), Some(velocity_shift)) = (
         list.shift.first_chunk::<IMAGES>(),
@@ -91,10 +98,10 @@ where
     ) else {
         return 0;
     };
+    let image = &list.image[..];
     let history = list.history.as_mut_slice();
-    // Kept for laws without history too (a byte per entry), so that one zip covers all the
-    // entry columns; the build sizes it.
-    list.history_live.resize(entries, true);
+    // Kept for laws without history too (a byte per Verlet entry); the build sizes it.
+    list.history_live.resize(list.partner.len(), true);
     let live = list.history_live.as_mut_slice();
     let mut contacts = 0;
     // Overlaps are compared against the deepest so far by a product, so the division that
@@ -104,21 +111,29 @@ where
     // first pass needs no test for a full batch.
     for base in (0..entries).step_by(BATCH) {
         let block = base..(base + BATCH).min(entries);
-        let columns = row[block.clone()]
-            .iter()
-            .zip(&partner[block.clone()])
-            .zip(&image[block.clone()])
-            .zip(&mut live[block.clone()]);
         let mut k = 0;
-        for (entry, (((&i, &j), &img), live)) in block.zip(columns) {
+        for &NearPair {
+            entry,
+            i,
+            j,
+            image: img,
+        } in &near[block]
+        {
             if i as usize >= n || j as usize >= n {
                 continue;
             }
+            let Some(live) = live.get_mut(entry as usize) else {
+                continue;
+            };
             let mut d = x[i as usize] - x[j as usize];
             if PERIODIC {
                 d -= shift[img as usize];
             }
-            let reach = radius[i as usize] + radius[j as usize];
+            let reach = if UNIFORM {
+                a + a
+            } else {
+                radius[i as usize] + radius[j as usize]
+            };
             let r2 = d.length_squared();
             // Exactly touching counts as contact (θ(0) = 1): a collision that starts on a
             // step then feels its dashpot from the start. (A NaN separation touches nothing;
@@ -126,7 +141,7 @@ where
             let touching = r2 <= reach * reach;
             // k < BATCH: the mask only spares the bounds check.
             batch[k % BATCH] = Touch {
-                entry: entry as u32,
+                entry,
                 i,
                 j,
                 live: core::mem::replace(live, touching),
@@ -135,7 +150,7 @@ where
             };
             k += usize::from(touching);
         }
-        contacts += touching_forces::<V, S, L, SHEARED>(
+        contacts += touching_forces::<V, S, L, SHEARED, UNIFORM>(
             &batch[..k],
             c,
             sums,
@@ -155,7 +170,13 @@ where
 /// added to both particles.
 #[allow(clippy::too_many_arguments)]
 #[inline(never)]
-fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: bool>(
+fn touching_forces<
+    V: Vector,
+    S: Spin,
+    L: ContactForce<V, S>,
+    const SHEARED: bool,
+    const UNIFORM: bool,
+>(
     batch: &[Touch<V>],
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
@@ -172,6 +193,7 @@ fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: boo
     let n = c.x.len();
     let (v, w, radius, inv_mass) = (&c.v[..n], &c.w[..n], &c.radius[..n], &c.inv_mass[..n]);
     let (force, torque) = (&mut sums.force[..n], &mut sums.torque[..n]);
+    let (a, inv_m) = c.uniform.unwrap_or_default();
     let mut contacts = 0;
     for t in batch {
         let (i, j, entry) = (t.i as usize, t.j as usize, t.entry as usize);
@@ -187,10 +209,20 @@ fn touching_forces<V: Vector, S: Spin, L: ContactForce<V, S>, const SHEARED: boo
             *h = L::History::default();
         }
 
-        let (ri, rj) = (radius[i], radius[j]);
+        // The same arithmetic either way, so a monodisperse bed gives bitwise the forces of
+        // the general path.
+        let (ri, rj) = if UNIFORM {
+            (a, a)
+        } else {
+            (radius[i], radius[j])
+        };
         let reach = ri + rj;
         let r2 = t.r2;
-        let sum = inv_mass[i] + inv_mass[j];
+        let sum = if UNIFORM {
+            inv_m + inv_m
+        } else {
+            inv_mass[i] + inv_mass[j]
+        };
         // Rare: an immovable pair (Σ 1/m = 0) or coinciding centres (r = 0).
         if sum * r2 <= 0.0 {
             if r2 <= 0.0 && sum > 0.0 {
@@ -282,20 +314,29 @@ fn coinciding<V: Vector, S: Spin, L: ContactForce<V, S>>(
     fi: &mut V,
     fj: &mut V,
 ) {
-    let kin = Kinematics {
+    let kin = coinciding_kinematics(
+        reach,
+        PairProperties {
+            effective_mass: 1.0 / sum,
+            effective_radius: ri * rj / reach,
+        },
+    );
+    let f = V::unit(0) * law.force(&kin, hist, dt).normal;
+    *fi += f;
+    *fj -= f;
+}
+
+/// The kinematics of two coinciding centres: full overlap along the fixed x̂ axis, no rate,
+/// no slip.
+pub(crate) fn coinciding_kinematics<V: Vector>(reach: f64, pair: PairProperties) -> Kinematics<V> {
+    Kinematics {
         normal: V::unit(0),
         overlap: reach,
         rate: 0.0,
         tangential_velocity: V::ZERO,
         relative_spin: V::Angular::default(),
-        pair: PairProperties {
-            effective_mass: 1.0 / sum,
-            effective_radius: ri * rj / reach,
-        },
-    };
-    let f = V::unit(0) * law.force(&kin, hist, dt).normal;
-    *fi += f;
-    *fj -= f;
+        pair,
+    }
 }
 
 /// Contact kinematics from the normal, the overlap, the relative velocity of the centres
