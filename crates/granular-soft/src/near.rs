@@ -18,6 +18,8 @@
 use granular_core::Vector;
 use granular_scene::Boundaries;
 
+use crate::neighbour::image_drift;
+
 /// Entries per block of a near build (a power of two: the index into a block's scratch
 /// then needs no bounds check).
 const BLOCK: usize = 4096;
@@ -81,12 +83,7 @@ impl<V: Vector> NearList<V> {
 
     /// Largest displacement since the near build.
     pub(crate) fn max_displacement(&self, positions: &[V]) -> f64 {
-        positions
-            .iter()
-            .zip(&self.reference)
-            .map(|(&p, &r)| (p - r).length_squared())
-            .fold(0.0, f64::max)
-            .sqrt()
+        largest_displacement(positions, &self.reference)
     }
 
     /// Largest displacement between the Verlet list's build and the near build.
@@ -96,12 +93,7 @@ impl<V: Vector> NearList<V> {
 
     /// Relative drift of the sliding images since the near build (0 without Lees–Edwards).
     pub(crate) fn image_drift(&self, b: &Boundaries<V>, t: f64) -> f64 {
-        match b.lees_edwards {
-            Some(le) => {
-                (le.shear_rate * b.lengths().get(le.gradient_axis) * (t - self.built_at)).abs()
-            }
-            None => 0.0,
-        }
+        image_drift(b, t - self.built_at)
     }
 
     /// Rebuilds from the Verlet list's columns at time `t`: `shift` holds the image shifts
@@ -167,13 +159,17 @@ impl<V: Vector> NearList<V> {
         }
         self.reference.clear();
         self.reference.extend_from_slice(positions);
-        self.lag = positions
-            .iter()
-            .zip(verlet_reference)
-            .map(|(&p, &r)| (p - r).length_squared())
-            .fold(0.0, f64::max)
-            .sqrt();
+        self.lag = largest_displacement(positions, verlet_reference);
         self.built_at = t;
         self.builds += 1;
     }
+}
+
+/// The largest distance between corresponding positions of `now` and `then`.
+fn largest_displacement<V: Vector>(now: &[V], then: &[V]) -> f64 {
+    now.iter()
+        .zip(then)
+        .map(|(&p, &r)| (p - r).length_squared())
+        .fold(0.0, f64::max)
+        .sqrt()
 }

@@ -162,12 +162,7 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
 
     /// Relative drift of the sliding images since the build (0 without Lees–Edwards).
     pub(crate) fn image_drift(&self, b: &Boundaries<V>, t: f64) -> f64 {
-        match b.lees_edwards {
-            Some(le) => {
-                (le.shear_rate * b.lengths().get(le.gradient_axis) * (t - self.built_at)).abs()
-            }
-            None => 0.0,
-        }
+        image_drift(b, t - self.built_at)
     }
 
     /// Recomputes the image shifts for time `t`.
@@ -540,6 +535,15 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
             }
             side *= 1.25;
         }
+    }
+}
+
+/// How far the sliding images have moved against each other over `elapsed` (0 without
+/// Lees–Edwards): γ̇ L_gradient |elapsed|.
+pub(crate) fn image_drift<V: Vector>(b: &Boundaries<V>, elapsed: f64) -> f64 {
+    match b.lees_edwards {
+        Some(le) => (le.shear_rate * b.lengths().get(le.gradient_axis) * elapsed).abs(),
+        None => 0.0,
     }
 }
 

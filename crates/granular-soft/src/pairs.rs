@@ -58,7 +58,7 @@ pub(crate) struct Sums<'a, V: Vector, S: Spin> {
     pub(crate) torque: &'a mut [S::Omega<V>],
 }
 
-/// Every pair of the Verlet list once, Newton's third law for the partner; returns the
+/// Every pair of the near list once, Newton's third law for the partner; returns the
 /// number of contacts.
 ///
 /// `PERIODIC`: pairs may meet through a periodic image (their separation is shifted);
