@@ -7,9 +7,11 @@
 //! search for them.
 //!
 //! Two implementations behind one trait:
-//! - [`TournamentTree`] (the default): a complete four-way tree with one leaf per particle,
-//!   each inner node holding the earliest of its children; an update walks one leaf-to-root
-//!   path, O(log N) with no allocation and no stale entries;
+//! - [`TournamentTree`] (the default): a complete eight-way tree of times only, one leaf
+//!   per particle and eight siblings per cache line, each inner node holding the earliest
+//!   time of its children; an update walks one leaf-to-root path and stops at the first
+//!   unchanged parent, the earliest particle is found by descending to the first child
+//!   equal to its parent; O(log₈ N) with no allocation and no stale entries;
 //! - [`LazyHeap`]: a binary heap that pushes a new entry at every update and skips
 //!   superseded entries (recognised by a per-particle version counter) when they reach the
 //!   top — the textbook calendar with lazy deletion.
@@ -80,16 +82,95 @@ mod tests {
         #![proptest_config(ProptestConfig::with_cases(64))]
         // The minimum of an array under arbitrary updates is the independent answer.
         #[test]
-        fn calendars_return_the_minimum(n in 1usize..70, ops in proptest::collection::vec((0usize..100, 0.0f64..1e3), 1..300)) {
+        // n up to 600 spans one to four levels of the eight-way tree with partial last
+        // blocks; a quarter of the updates clear a particle (+∞), as the engine does.
+        fn calendars_return_the_minimum(
+            n in 1usize..600,
+            ops in proptest::collection::vec(
+                (0usize..600, prop_oneof![3 => 0.0f64..1e3, 1 => Just(f64::INFINITY)]),
+                1..1500,
+            ),
+        ) {
             agrees_with_scan::<TournamentTree>(n, &ops)?;
             agrees_with_scan::<LazyHeap>(n, &ops)?;
         }
+    }
+
+    /// Takes the earliest and sets it to +∞ until none is finite: the times in the order
+    /// they came out.
+    fn drain<C: EventCalendar>(c: &mut C) -> Vec<f64> {
+        let mut out = Vec::new();
+        while let Some((p, t)) = c.earliest().filter(|(_, t)| t.is_finite()) {
+            assert_eq!(c.time_of(p).to_bits(), t.to_bits(), "particle {p}");
+            out.push(t);
+            c.set(p, f64::INFINITY);
+        }
+        out
+    }
+
+    // N = 8³ + 5: three full levels and a fourth begun, partial blocks at every level. The
+    // times are set in a pseudo-random order (a permutation of the particles), p and
+    // p + 500 sharing theirs; draining must give the sorted input.
+    #[test]
+    fn draining_gives_the_times_in_sorted_order() {
+        let n = 8usize.pow(3) + 5;
+        let time = |p: usize| ((p * 7_919) % 500) as f64 / 8.0 - 40.0;
+        let mut tree = TournamentTree::with_particles(n);
+        let mut heap = LazyHeap::with_particles(n);
+        // p ↦ (5p + 3) mod 2¹⁰ is a permutation of 0..1024; keep those below n.
+        let order = (0..1024usize).map(|p| (5 * p + 3) % 1024).filter(|&p| p < n);
+        for p in order {
+            tree.set(p, time(p));
+            heap.set(p, time(p));
+        }
+        let mut sorted: Vec<f64> = (0..n).map(time).collect();
+        sorted.sort_by(f64::total_cmp);
+        let bits = |v: Vec<f64>| v.into_iter().map(f64::to_bits).collect::<Vec<_>>();
+        assert_eq!(bits(drain(&mut tree)), bits(sorted.clone()));
+        assert_eq!(bits(drain(&mut heap)), bits(sorted));
+        // All +∞ again: still some particle, with +∞.
+        assert!(tree.earliest().is_some_and(|(p, t)| p < n && t.is_infinite()));
+    }
+
+    // Two particles at the same time, in different blocks and in one block, with later
+    // times around them: both come out before any later time, the lower index first
+    // (the engine's renumbering relies on ties going by index).
+    #[test]
+    fn ties_come_out_before_later_times() {
+        for (a, b) in [(3usize, 300usize), (17, 18), (0, 519)] {
+            let mut tree = TournamentTree::with_particles(520);
+            for p in 0..520 {
+                tree.set(p, 10.0 + p as f64);
+            }
+            tree.set(b, 2.5);
+            tree.set(a, 2.5);
+            tree.set(100, 2.75);
+            let first = tree.earliest();
+            tree.set(a, f64::INFINITY);
+            let second = tree.earliest();
+            tree.set(b, f64::INFINITY);
+            assert_eq!(first, Some((a, 2.5)));
+            assert_eq!(second, Some((b, 2.5)));
+            assert_eq!(tree.earliest(), Some((100, 2.75)));
+        }
+    }
+
+    // −0 and +0 are equal times: the descent compares with ==, not bits.
+    #[test]
+    fn signed_zeros_are_one_time() {
+        let mut tree = TournamentTree::with_particles(70);
+        tree.set(65, 0.0);
+        tree.set(9, -0.0);
+        let (p, t) = tree.earliest().expect("non-empty");
+        assert!((p == 9 || p == 65) && t == 0.0);
     }
 
     #[test]
     fn empty_and_infinite() {
         let mut t = TournamentTree::with_particles(0);
         assert!(t.earliest().is_none() && t.is_empty());
+        let mut t = TournamentTree::with_particles(3);
+        assert!(t.earliest().is_some_and(|(p, t)| p < 3 && t.is_infinite()));
         let mut h = LazyHeap::with_particles(3);
         assert!(h.earliest().is_some_and(|(_, t)| t.is_infinite()));
         h.set(2, 1.0);
