@@ -1,6 +1,6 @@
 //! Event-driven engine: collisions per second against N for elastic spheres at packing
-//! 0.30 in a periodic cube (melted from fcc), the two event calendars side by side, and an inelastic gas
-//! under gravity in a box.
+//! 0.30 in a periodic cube (melted from fcc), the two event calendars side by side (in the
+//! gas and alone, in the hold model), and an inelastic gas under gravity in a box.
 //!
 //! `GRANULAR_BENCH_LARGE=1` adds N = 10⁶ (about a minute of set-up).
 //!
@@ -93,6 +93,41 @@ fn elastic_vs_n(c: &mut Criterion) {
 fn calendars(c: &mut Criterion) {
     bench_elastic::<TournamentTree>(c, "events_calendar_tournament", &[20]);
     bench_elastic::<LazyHeap>(c, "events_calendar_lazy_heap", &[20]);
+    let mut group = c.benchmark_group("events_calendar_hold");
+    group.sample_size(10);
+    hold::<TournamentTree>(&mut group, "tournament_tree", 32_000);
+    hold::<LazyHeap>(&mut group, "lazy_heap", 32_000);
+    group.finish();
+}
+
+/// The hold model of priority queues (J. G. Vaucher and P. Duval, Commun. ACM 18, 223
+/// (1975)): take the earliest of `n` times and set it to that time plus a random increment
+/// (exponential, mean 1), the calendar alone and in cache (the engine's runs above add its
+/// memory traffic and the neighbours' updates). The increments are drawn beforehand.
+fn hold<Q: EventCalendar>(
+    group: &mut criterion::BenchmarkGroup<'_, criterion::measurement::WallTime>,
+    name: &str,
+    n: usize,
+) {
+    let mut r = rng::stream(5, 0);
+    let mut exponential = move || -(1.0 - rand::RngExt::random::<f64>(&mut r)).ln();
+    let mut queue = Q::with_particles(n);
+    for p in 0..n {
+        queue.set(p, exponential());
+    }
+    let increments: Vec<f64> = (0..4096).map(|_| exponential()).collect();
+    let holds = 100_000u64;
+    group.throughput(Throughput::Elements(holds));
+    group.bench_function(BenchmarkId::new(name, n), |b| {
+        b.iter_custom(|iters| {
+            cpu_timed(iters, || {
+                for &dt in increments.iter().cycle().take(holds as usize) {
+                    let (p, t) = queue.earliest().expect("n > 0");
+                    queue.set(p, t + dt);
+                }
+            })
+        });
+    });
 }
 
 /// A box twice as tall as wide at packing 0.25 of unit spheres, e = 0.9, gravity 1, the TC

@@ -118,7 +118,9 @@ mod tests {
         let mut tree = TournamentTree::with_particles(n);
         let mut heap = LazyHeap::with_particles(n);
         // p ↦ (5p + 3) mod 2¹⁰ is a permutation of 0..1024; keep those below n.
-        let order = (0..1024usize).map(|p| (5 * p + 3) % 1024).filter(|&p| p < n);
+        let order = (0..1024usize)
+            .map(|p| (5 * p + 3) % 1024)
+            .filter(|&p| p < n);
         for p in order {
             tree.set(p, time(p));
             heap.set(p, time(p));
@@ -129,7 +131,10 @@ mod tests {
         assert_eq!(bits(drain(&mut tree)), bits(sorted.clone()));
         assert_eq!(bits(drain(&mut heap)), bits(sorted));
         // All +∞ again: still some particle, with +∞.
-        assert!(tree.earliest().is_some_and(|(p, t)| p < n && t.is_infinite()));
+        assert!(
+            tree.earliest()
+                .is_some_and(|(p, t)| p < n && t.is_infinite())
+        );
     }
 
     // Two particles at the same time, in different blocks and in one block, with later
