@@ -7,11 +7,11 @@
 //! search for them.
 //!
 //! Two implementations behind one trait:
-//! - [`TournamentTree`] (the default): a complete eight-way tree of times only, one leaf
-//!   per particle and eight siblings per cache line, each inner node holding the earliest
-//!   time of its children; an update walks one leaf-to-root path and stops at the first
-//!   unchanged parent, the earliest particle is found by descending to the first child
-//!   equal to its parent; O(log₈ N) with no allocation and no stale entries;
+//! - [`TournamentTree`] (the default): a complete eight-way tournament tree with one leaf
+//!   per particle, eight sibling times per cache line, each inner node holding the
+//!   earliest time of its children and (apart, beside it) whose it is; an update walks one
+//!   leaf-to-root path and stops at the first unchanged parent, O(log₈ N) with no
+//!   allocation and no stale entries, and the earliest event is read at the root;
 //! - [`LazyHeap`]: a binary heap that pushes a new entry at every update and skips
 //!   superseded entries (recognised by a per-particle version counter) when they reach the
 //!   top — the textbook calendar with lazy deletion.
@@ -58,7 +58,9 @@ mod tests {
     use super::*;
     use proptest::prelude::*;
 
-    /// Replays `ops` on a calendar and on a plain array, comparing the earliest time.
+    /// Replays `ops` on a calendar and on a plain array, comparing the earliest time and,
+    /// on ties, the particle: both calendars give the lowest index (the engine's
+    /// trajectories do not depend on the calendar).
     fn agrees_with_scan<C: EventCalendar>(
         n: usize,
         ops: &[(usize, f64)],
@@ -72,7 +74,8 @@ mod tests {
             let (p, tc) = c.earliest().expect("non-empty");
             let tmin = plain.iter().copied().fold(f64::INFINITY, f64::min);
             prop_assert_eq!(tc.to_bits(), tmin.to_bits());
-            prop_assert_eq!(plain[p].to_bits(), tmin.to_bits());
+            let first = plain.iter().position(|t| t.to_bits() == tmin.to_bits());
+            prop_assert_eq!(Some(p), first);
             prop_assert_eq!(c.time_of(i).to_bits(), t.to_bits());
         }
         Ok(())
@@ -83,11 +86,16 @@ mod tests {
         // The minimum of an array under arbitrary updates is the independent answer.
         #[test]
         // n up to 600 spans one to four levels of the eight-way tree with partial last
-        // blocks; a quarter of the updates clear a particle (+∞), as the engine does.
+        // blocks; a fifth of the updates clear a particle (+∞), as the engine does, and a
+        // fifth set one of four times shared by many particles (exact ties).
         fn calendars_return_the_minimum(
             n in 1usize..600,
             ops in proptest::collection::vec(
-                (0usize..600, prop_oneof![3 => 0.0f64..1e3, 1 => Just(f64::INFINITY)]),
+                (0usize..600, prop_oneof![
+                    3 => 0.0f64..1e3,
+                    1 => Just(f64::INFINITY),
+                    1 => (0u8..4).prop_map(f64::from),
+                ]),
                 1..1500,
             ),
         ) {

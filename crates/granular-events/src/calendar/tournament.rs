@@ -1,4 +1,4 @@
-//! A complete eight-way tree of event times, one leaf per particle.
+//! A complete eight-way tournament tree of event times, one leaf per particle.
 
 use super::EventCalendar;
 
@@ -11,32 +11,43 @@ struct Block([f64; 8]);
 const EMPTY: Block = Block([f64::INFINITY; 8]);
 
 /// Leaves are the particles' event times, eight to a cache line; each inner node holds the
-/// earliest time of its eight children, so the root block holds the eight earliest
-/// subtrees and [`earliest`](EventCalendar::earliest) finds the particle by descending to
-/// the first child equal to its parent.
+/// earliest time of its eight children and whose it is, so the root block's earliest slot
+/// is the earliest event.
 ///
-/// Times only, not (time, particle) pairs: a node of 8 bytes rather than 16 and a branching
-/// factor of eight rather than four, so for N = 32 000 the tree has 5 levels in 293 kB
-/// instead of 8 levels in 680 kB, and an update touches at most one cache line per level.
-/// An update writes the leaf and recomputes the minimum of the eight siblings level by
-/// level, stopping at the first parent whose stored time is unchanged (its ancestors are
-/// then unchanged too). The engine is memory bound, so each line the calendar does not
-/// touch is an L2 miss saved (measured in docs/performance.md). No allocation after
-/// construction, no stale entries. Ties go to the lowest particle index.
+/// The times are stored apart from the particles that hold them (blocks of eight `f64`, one
+/// cache line; the winners of the inner nodes in blocks of eight `u32` beside them), so the
+/// leaves — the level that misses the cache — take 8 bytes per particle rather than 16, and
+/// the branching factor is eight rather than four: for N = 32 000 the tree has 5 levels in
+/// 293 kB of times plus 18 kB of winners, where a four-way tree of (time, particle) nodes
+/// has 8 levels in 680 kB. An update writes the leaf and replays the match of eight
+/// siblings level by level (a branch-free tree of comparisons), stopping at the first
+/// parent whose time and winner are unchanged (its ancestors are then unchanged too); the
+/// earliest event is one match in the root block and one winner read. Without the winners
+/// (times only) the earliest particle must be found by descending from the root, five
+/// dependent reads and matches for N = 32 000 on the critical path of every event: fewer
+/// instructions and cache misses in all, but no faster in the gas and three times slower
+/// alone (measured in docs/performance.md). No allocation after construction, no stale
+/// entries. Ties go to the lowest particle index.
 ///
-/// Times must not be NaN (checked in debug builds); the engine sets none.
+/// Times must not be NaN (checked in debug builds); the engine sets none. At most 2³²
+/// particles.
 #[derive(Debug, Clone)]
 pub struct TournamentTree {
     particles: usize,
     /// All levels, leaves first: particle p is slot p % 8 of block p / 8; slot m % 8 of
-    /// block m / 8 of level l + 1 is the minimum of block m of level l. The last level is
-    /// a single block, the root's children.
+    /// block m / 8 of level l + 1 is the earliest time in block m of level l. The last
+    /// level is a single block, the root's children.
     blocks: Vec<Block>,
+    /// For each inner block (those from `offsets[1]` on, in the same order), the particle
+    /// whose time each slot holds.
+    winners: Vec<[u32; 8]>,
     /// The index in `blocks` of each level's first block (0 for the leaves).
     offsets: Vec<usize>,
 }
 
 impl EventCalendar for TournamentTree {
+    /// # Panics
+    /// If `particles` exceeds 2³².
     fn with_particles(particles: usize) -> Self {
         let mut offsets = vec![0];
         let mut len = particles.max(1).div_ceil(8);
@@ -46,10 +57,25 @@ impl EventCalendar for TournamentTree {
             len = len.div_ceil(8);
             total += len;
         }
-        // Every leaf at +∞, so every minimum above is +∞ too: consistent as built.
+        // Every time +∞, so every match is a tie, won by the first particle of the subtree
+        // (node m of level l: particle m·8ˡ): consistent as built.
+        let last = particles.saturating_sub(1);
+        let bounds = offsets.iter().copied().chain([total]).collect::<Vec<_>>();
+        let winners = (1..offsets.len())
+            .flat_map(|l| {
+                let span = 8usize.pow(l as u32);
+                (0..bounds[l + 1] - bounds[l]).map(move |b| {
+                    core::array::from_fn(|s| {
+                        let first = ((8 * b + s) * span).min(last);
+                        u32::try_from(first).expect("at most 2³² particles")
+                    })
+                })
+            })
+            .collect();
         Self {
             particles,
             blocks: vec![EMPTY; total],
+            winners,
             offsets,
         }
     }
@@ -64,19 +90,28 @@ impl EventCalendar for TournamentTree {
             "particle {particle} out of range (len {})",
             self.particles
         );
-        let mut m = particle;
-        let mut block = &mut self.blocks[m / 8];
-        block.0[m % 8] = time;
-        for &offset in &self.offsets[1..] {
-            let earliest = block.min();
-            m /= 8;
-            block = &mut self.blocks[offset + m / 8];
-            let parent = &mut block.0[m % 8];
-            // Above an unchanged minimum nothing changes: stop early.
-            if parent.to_bits() == earliest.to_bits() {
+        // The block that changed: its index within its level and in `blocks`.
+        let (mut b, mut at) = (particle / 8, particle / 8);
+        self.blocks[at].0[particle % 8] = time;
+        let inner = self.offsets.get(1).copied().unwrap_or(0);
+        for (l, &offset) in self.offsets.iter().enumerate().skip(1) {
+            let (earliest, slot) = self.blocks[at].earliest();
+            let whose = if l == 1 {
+                (8 * b + slot) as u32
+            } else {
+                self.winners[at - inner][slot]
+            };
+            let parent = offset + b / 8;
+            let (t, w) = (
+                &mut self.blocks[parent].0[b % 8],
+                &mut self.winners[parent - inner][b % 8],
+            );
+            // Above an unchanged match nothing changes: stop early.
+            if t.to_bits() == earliest.to_bits() && *w == whose {
                 break;
             }
-            *parent = earliest;
+            (*t, *w) = (earliest, whose);
+            (b, at) = (b / 8, parent);
         }
     }
 
@@ -84,15 +119,12 @@ impl EventCalendar for TournamentTree {
     fn earliest(&mut self) -> Option<(usize, f64)> {
         (self.particles > 0).then(|| {
             let root = self.offsets[self.offsets.len() - 1];
-            let time = self.blocks[root].min();
-            // Each node equals the minimum of its children, so a child equal to it exists;
-            // the first keeps ties at the lowest index, and with all times +∞ the path of
-            // first children ends at particle 0.
-            let mut m = 0;
-            for &offset in self.offsets.iter().rev() {
-                m = 8 * m + self.blocks[offset + m].first_equal(time);
-            }
-            (m, time)
+            let (time, slot) = self.blocks[root].earliest();
+            let particle = match self.offsets.get(1) {
+                Some(&inner) => self.winners[root - inner][slot] as usize,
+                None => slot,
+            };
+            (particle, time)
         })
     }
 
@@ -114,29 +146,16 @@ impl EventCalendar for TournamentTree {
 }
 
 impl Block {
-    /// The earliest of the eight: a tree of comparisons, three deep, without branches
-    /// (`<` on non-NaN times maps to `minpd`/`minsd`).
+    /// The earliest of the eight and its slot, the first on ties: a tree of comparisons,
+    /// three deep, without branches (`<` on non-NaN times maps to `minsd` and `cmov`).
     #[inline]
-    fn min(&self) -> f64 {
+    fn earliest(&self) -> (f64, usize) {
         #[inline]
-        fn min2(a: f64, b: f64) -> f64 {
-            if b < a { b } else { a }
+        fn first(a: (f64, usize), b: (f64, usize)) -> (f64, usize) {
+            if b.0 < a.0 { b } else { a }
         }
-        let [a, b, c, d, e, f, g, h] = self.0;
-        min2(min2(min2(a, b), min2(c, d)), min2(min2(e, f), min2(g, h)))
-    }
-
-    /// The first slot whose time equals `time` (`==`, so −0 and +0 agree), from a mask of
-    /// the eight comparisons rather than a scan whose exit branch would be unpredictable;
-    /// slot 0 if none does (only a NaN could cause that).
-    #[inline]
-    #[allow(clippy::float_cmp)] // exact: a node is a copy of one of its children
-    fn first_equal(&self, time: f64) -> usize {
-        let mask = self
-            .0
-            .iter()
-            .enumerate()
-            .fold(0u32, |mask, (k, &t)| mask | (u32::from(t == time) << k));
-        (mask.trailing_zeros() & 7) as usize
+        let t = &self.0;
+        let pair = |k: usize| first((t[k], k), (t[k + 1], k + 1));
+        first(first(pair(0), pair(2)), first(pair(4), pair(6)))
     }
 }
