@@ -16,12 +16,37 @@ use granular_core::Vector;
 /// always two: the scans of a 32 000-sphere gas then missed L2 a quarter more often).
 const INLINE: usize = 3;
 
-/// One cell: its member count and the first [`INLINE`] members.
+/// Room in [`Near`] for the in-place members of 27 full cells and the count word the copy
+/// of the last cell leaves after them.
+const CAPACITY: usize = 27 * INLINE + 1;
+
+/// One cell: the first [`INLINE`] members, then the member count. The count comes last so
+/// that the cell is copied into a gather as one 16-byte word: the members land in place
+/// and the count after them, where the next cell's copy overwrites it.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(16))]
 struct Cell {
-    len: u32,
     items: [u32; INLINE],
+    len: u32,
+}
+
+impl Cell {
+    /// The whole cell, members then count, as one value (a single 16-byte load).
+    #[inline(always)]
+    fn words(&self) -> [u32; INLINE + 1] {
+        let mut w = [self.len; INLINE + 1];
+        w[..INLINE].copy_from_slice(&self.items);
+        w
+    }
+}
+
+/// Cells around a cell as rows along x: the index offset of each row's first cell, and
+/// the cells in a row (3, or 1 for a layer across x), so a gather walks a row of adjacent
+/// cells with one bounds check.
+#[derive(Debug, Clone)]
+struct Rows {
+    starts: Vec<isize>,
+    width: usize,
 }
 
 /// Where a particle is: its cell coordinates (authoritative: set at crossings, never
@@ -49,16 +74,16 @@ pub(crate) struct CellList<V: Vector> {
     spill: Vec<Vec<u32>>,
     /// Cell coordinates and label of each particle.
     pub places: Vec<Place>,
-    /// Index offsets of the 3^d cells around an interior cell, x fastest.
-    stencil: Vec<isize>,
-    /// Index offsets of the layer of 3^(d−1) cells at ∓1 (`[axis][0]`) and ±1 (`[axis][1]`)
+    /// The rows of the 3^d cells around an interior cell.
+    stencil: Rows,
+    /// The rows of the layer of 3^(d−1) cells at ∓1 (`[axis][0]`) and ±1 (`[axis][1]`)
     /// along each axis of an interior cell.
-    layers: [[Vec<isize>; 2]; 3],
+    layers: [[Rows; 2]; 3],
 }
 
-/// Index offsets, x fastest, of the cells around a cell of a grid of `dims` cells: all
-/// 3^d of them, or only those at `dir` along `axis` for `layer = Some((axis, dir))`.
-fn stencil<V: Vector>(dims: [i32; 3], layer: Option<(usize, i32)>) -> Vec<isize> {
+/// The rows of cells around a cell of a grid of `dims` cells: all 3^d of them, or only
+/// those at `dir` along `axis` for `layer = Some((axis, dir))`.
+fn stencil<V: Vector>(dims: [i32; 3], layer: Option<(usize, i32)>) -> Rows {
     let span = |a: usize| -> core::ops::RangeInclusive<i32> {
         match layer {
             _ if a >= V::DIM => 0..=0,
@@ -66,15 +91,17 @@ fn stencil<V: Vector>(dims: [i32; 3], layer: Option<(usize, i32)>) -> Vec<isize>
             _ => -1..=1,
         }
     };
-    let mut offsets = Vec::new();
+    let xs = span(0);
+    let mut starts = Vec::new();
     for z in span(2) {
         for y in span(1) {
-            for x in span(0) {
-                offsets.push((x + dims[0] * (y + dims[1] * z)) as isize);
-            }
+            starts.push((xs.start() + dims[0] * (y + dims[1] * z)) as isize);
         }
     }
-    offsets
+    Rows {
+        starts,
+        width: xs.count(),
+    }
 }
 
 impl<V: Vector> CellList<V> {
@@ -110,7 +137,7 @@ impl<V: Vector> CellList<V> {
     }
 
     /// Index of cell `c` if all its neighbours lie inside the grid without wrapping, so
-    /// the fixed [`Self::stencil`] offsets reach them.
+    /// the fixed [`Self::stencil`] rows reach them.
     #[inline]
     fn interior(&self, c: [i32; 3]) -> Option<usize> {
         (0..V::DIM)
@@ -300,22 +327,29 @@ impl<V: Vector> CellList<V> {
     /// layer `layer` along `axis`, into `near`. Returns true if the stencil wrapped around a
     /// periodic edge (the members then need the minimum image).
     ///
-    /// Each cell's in-place array is copied whole (one fixed-size copy, no branch on its
-    /// length) and the write position advances by its length.
+    /// Each cell is copied whole (one fixed-size copy, no branch on its length) and the
+    /// write position advances by its length; an interior cell's stencil is walked row by
+    /// row.
     #[inline]
     pub fn gather(&self, i: usize, only: Option<(usize, i32)>, near: &mut Near) -> bool {
         let c = self.places[i].cell;
         near.spill.clear();
         if let Some(base) = self.interior(c) {
-            // The common case: fixed offsets, no wrap-around, no clipping.
-            let offsets = match only {
+            // The common case: fixed rows, no wrap-around, no clipping.
+            let rows = match only {
                 None => &self.stencil,
                 Some((axis, layer)) => &self.layers[axis][usize::from(layer > c[axis])],
             };
             let (items, spill) = (&mut near.items[..], &mut near.spill);
             let mut k = 0;
-            for &o in offsets {
-                k = self.append(base.wrapping_add_signed(o), k, items, spill);
+            if rows.width == 3 {
+                for &o in &rows.starts {
+                    k = self.append::<3>(base.wrapping_add_signed(o), k, items, spill);
+                }
+            } else {
+                for &o in &rows.starts {
+                    k = self.append::<1>(base.wrapping_add_signed(o), k, items, spill);
+                }
             }
             near.len = k;
             return false;
@@ -359,7 +393,7 @@ impl<V: Vector> CellList<V> {
             for &y in &ranges[1][..counts[1]] {
                 let row = self.dims[0] * (y + self.dims[1] * z);
                 for &x in xs {
-                    k = self.append((row + x) as usize, k, items, spill);
+                    k = self.append::<1>((row + x) as usize, k, items, spill);
                 }
             }
         }
@@ -367,25 +401,40 @@ impl<V: Vector> CellList<V> {
         wraps
     }
 
-    /// Appends the members of `cell` to `items` at position `k` and returns the next
-    /// position: the in-place array is copied whole (a fixed-size copy, no branch on its
-    /// length), the members a crowded cell spilled go to `spill`.
+    /// Appends the members of the `W` adjacent cells from `first` on to `items` at
+    /// position `k` and returns the next position. Each cell is copied whole (one 16-byte
+    /// copy, no branch on its length; its count and unused slots land beyond the new
+    /// position, where the next copy overwrites them); the members a crowded cell spilled
+    /// go to `spill`. One bounds check per row, not per cell.
     #[inline(always)]
-    fn append(&self, cell: usize, k: usize, items: &mut [u32], spill: &mut Vec<u32>) -> usize {
-        let c = &self.cells[cell];
-        let len = c.len as usize;
-        items[k..k + INLINE].copy_from_slice(&c.items);
-        if len > INLINE {
-            spill.extend_from_slice(&self.spill[cell]);
+    fn append<const W: usize>(
+        &self,
+        first: usize,
+        k: usize,
+        items: &mut [u32],
+        spill: &mut Vec<u32>,
+    ) -> usize {
+        let row = &self.cells[first..first + W];
+        let out = &mut items[k..k + W * INLINE + 1];
+        let mut n = 0;
+        for (c, cell) in row.iter().enumerate() {
+            out[n..n + INLINE + 1].copy_from_slice(&cell.words());
+            let len = cell.len as usize;
+            if len <= INLINE {
+                n += len;
+            } else {
+                spill.extend_from_slice(&self.spill[first + c]);
+                n += INLINE;
+            }
         }
-        k + len.min(INLINE)
+        k + n
     }
 }
 
 /// The members of a stencil of at most 27 cells, gathered for a neighbour scan.
 #[derive(Debug, Clone)]
 pub(crate) struct Near {
-    /// In-place members of the cells, packed (room for 28 full cells); only `..len` is
+    /// In-place members of the cells, packed ([`CAPACITY`] words); only `..len` is
     /// meaningful.
     items: Vec<u32>,
     len: usize,
@@ -398,17 +447,7 @@ pub(crate) struct Near {
 impl Near {
     pub fn new() -> Self {
         Self {
-            items: vec![0; 28 * INLINE],
-            len: 0,
-            spill: Vec::new(),
-            touching: Vec::new(),
-        }
-    }
-
-    /// A placeholder holding nothing (no allocation), to swap with while scanning.
-    pub fn none() -> Self {
-        Self {
-            items: Vec::new(),
+            items: vec![0; CAPACITY],
             len: 0,
             spill: Vec::new(),
             touching: Vec::new(),

@@ -917,19 +917,21 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         };
         // None: stepped to the edge of a non-periodic axis, no new cells.
         if let Some(only) = only {
-            let mut near = core::mem::replace(&mut self.near, Near::none());
-            let wraps = self.cells.gather(i, only, &mut near);
-            let (inline, spill, touching) = near.parts();
-            best = match (self.has_gravity, wraps) {
-                (false, false) => self.scan_pairs::<false, false>(i, inline, touching, best),
-                (false, true) => self.scan_pairs::<false, true>(i, inline, touching, best),
-                (true, false) => self.scan_pairs::<true, false>(i, inline, touching, best),
-                (true, true) => self.scan_pairs::<true, true>(i, inline, touching, best),
+            let wraps = self.cells.gather(i, only, &mut self.near);
+            let uniform = self.uniform_radius.is_some();
+            best = match (self.has_gravity, wraps, uniform) {
+                (false, false, true) => self.scan_pairs::<false, false, true>(i, false, best),
+                (false, true, true) => self.scan_pairs::<false, true, true>(i, false, best),
+                (true, false, true) => self.scan_pairs::<true, false, true>(i, false, best),
+                (true, true, true) => self.scan_pairs::<true, true, true>(i, false, best),
+                (false, false, false) => self.scan_pairs::<false, false, false>(i, false, best),
+                (false, true, false) => self.scan_pairs::<false, true, false>(i, false, best),
+                (true, false, false) => self.scan_pairs::<true, false, false>(i, false, best),
+                (true, true, false) => self.scan_pairs::<true, true, false>(i, false, best),
             };
-            if !spill.is_empty() {
-                best = self.scan_pairs::<true, true>(i, spill, touching, best);
+            if !self.near.parts().1.is_empty() {
+                best = self.scan_pairs::<true, true, false>(i, true, best);
             }
-            self.near = near;
         }
         if resting_any {
             best = self.predict_resting_pairs(i, best);
@@ -975,32 +977,32 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.set_best(i, best);
     }
 
-    /// Pair predictions of particle `i` (at the current time) against `near`, starting from
-    /// its best events so far; offers each pair time to the partner when it is earlier than
-    /// the partner's second event. `GRAVITY`: states are parabolas; `WRAP`: the stencil
-    /// crossed a periodic edge, separations need the minimum image. (Spilled members of
-    /// crowded cells come with both on, which is correct, only slower.)
+    /// Pair predictions of particle `i` (at the current time) against the gathered
+    /// neighbours (the in-place members, or with `spilled` those of crowded cells),
+    /// starting from its best events so far; offers each pair time to the partner when it
+    /// is earlier than the partner's second event. `GRAVITY`: states are parabolas; `WRAP`:
+    /// the stencil crossed a periodic edge, separations need the minimum image; `UNIFORM`:
+    /// all radii are equal, one contact distance. (Spilled members come with the general
+    /// case, which is correct, only slower.)
     ///
     /// Two passes: the contact quadratic of every neighbour without a branch, keeping the
     /// pairs that touch (so the loads of all neighbours' states overlap instead of waiting
     /// behind mispredicted branches); then roots and bookkeeping for those few.
     #[inline(always)]
-    fn scan_pairs<const GRAVITY: bool, const WRAP: bool>(
+    fn scan_pairs<const GRAVITY: bool, const WRAP: bool, const UNIFORM: bool>(
         &mut self,
         i: usize,
-        near: &[u32],
-        touching: &mut Vec<(u32, Quadratic)>,
+        spilled: bool,
         mut best: Best,
     ) -> Best {
         let now = self.time;
         let me = self.state[i];
         let resting_any = !self.resting.is_empty();
         let count_i = self.agenda[i].own;
-        // Equal radii (the common case): no load of radii at all.
-        let a_i = if self.uniform_radius.is_some() {
-            0.0
-        } else {
-            self.radius[i]
+        // Equal radii (the common case): one contact distance, no load of radii at all.
+        let (a_i, sigma) = match self.uniform_radius {
+            Some(sigma) if UNIFORM => (0.0, sigma),
+            _ => (self.radius[i], 0.0),
         };
         let Self {
             state,
@@ -1010,26 +1012,34 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             radius,
             resting,
             gravity,
-            uniform_radius,
+            near,
             ..
         } = self;
-        let (uniform, g) = (*uniform_radius, *gravity);
+        let g = *gravity;
+        let (inline, spill, touching) = near.parts();
+        let near = if spilled { spill } else { inline };
         if touching.len() <= near.len() {
             touching.resize(near.len() + 1, (0, Quadratic::default()));
         }
         let mut k = 0;
         for &j in near {
             let (pj, vj) = state[j as usize].at(now, g, GRAVITY);
-            let sigma = uniform.unwrap_or_else(|| a_i + radius[j as usize]);
+            let sigma = if UNIFORM {
+                sigma
+            } else {
+                a_i + radius[j as usize]
+            };
             let dr = if WRAP {
                 images.nearest(me.pos - pj)
             } else {
                 me.pos - pj
             };
             let q = Quadratic::of(dr, me.vel - vj, sigma);
-            // Written always, kept by advancing: no branch.
+            // Written always, kept by advancing: no branch. Without gravity, i's own entry
+            // has dv = v_i − v_i = 0 exactly, so b = 0 and it never touches; under gravity
+            // that needs i's state to be at `now` exactly, so the test stays.
             touching[k] = (j, q);
-            k += usize::from(q.touches() & (j as usize != i));
+            k += usize::from(q.touches() & (!GRAVITY || j as usize != i));
         }
         for &(j, q) in &touching[..k] {
             let j = j as usize;
