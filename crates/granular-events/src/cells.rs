@@ -16,9 +16,15 @@ use granular_core::Vector;
 /// always two: the scans of a 32 000-sphere gas then missed L2 a quarter more often).
 const INLINE: usize = 3;
 
-/// Room in [`Near`] for the in-place members of 27 full cells and the count word the copy
-/// of the last cell leaves after them.
-const CAPACITY: usize = 27 * INLINE + 1;
+/// A power of two above the most in-place members a gather packs (27 full cells): write
+/// positions masked with `SLOTS − 1` are unchanged, and the compiler sees that a row's
+/// copy at a masked position stays inside [`ROOM`] without a bounds check.
+const SLOTS: usize = 128;
+const _: () = assert!(27 * INLINE < SLOTS);
+
+/// Words in [`Near`]'s member array: any write position below [`SLOTS`] plus a row of
+/// three whole-cell copies.
+const ROOM: usize = SLOTS + 3 * INLINE + 1;
 
 /// One cell: the first [`INLINE`] members, then the member count. The count comes last so
 /// that the cell is copied into a gather as one 16-byte word: the members land in place
@@ -340,7 +346,7 @@ impl<V: Vector> CellList<V> {
                 None => &self.stencil,
                 Some((axis, layer)) => &self.layers[axis][usize::from(layer > c[axis])],
             };
-            let (items, spill) = (&mut near.items[..], &mut near.spill);
+            let (items, spill) = (&mut *near.items, &mut near.spill);
             let mut k = 0;
             if rows.width == 3 {
                 for &o in &rows.starts {
@@ -386,7 +392,7 @@ impl<V: Vector> CellList<V> {
             ranges[a] = r;
             counts[a] = n;
         }
-        let (items, spill) = (&mut near.items[..], &mut near.spill);
+        let (items, spill) = (&mut *near.items, &mut near.spill);
         let mut k = 0;
         let xs = &ranges[0][..counts[0]];
         for &z in &ranges[2][..counts[2]] {
@@ -405,17 +411,18 @@ impl<V: Vector> CellList<V> {
     /// position `k` and returns the next position. Each cell is copied whole (one 16-byte
     /// copy, no branch on its length; its count and unused slots land beyond the new
     /// position, where the next copy overwrites them); the members a crowded cell spilled
-    /// go to `spill`. One bounds check per row, not per cell.
+    /// go to `spill`. One bounds check per row (of the cells), none for the output.
     #[inline(always)]
     fn append<const W: usize>(
         &self,
         first: usize,
         k: usize,
-        items: &mut [u32],
+        items: &mut [u32; ROOM],
         spill: &mut Vec<u32>,
     ) -> usize {
+        debug_assert!(k < SLOTS && W <= 3);
         let row = &self.cells[first..first + W];
-        let out = &mut items[k..k + W * INLINE + 1];
+        let out = &mut items[k & (SLOTS - 1)..][..W * INLINE + 1];
         let mut n = 0;
         for (c, cell) in row.iter().enumerate() {
             out[n..n + INLINE + 1].copy_from_slice(&cell.words());
@@ -423,20 +430,27 @@ impl<V: Vector> CellList<V> {
             if len <= INLINE {
                 n += len;
             } else {
-                spill.extend_from_slice(&self.spill[first + c]);
+                self.append_spilled(first + c, spill);
                 n += INLINE;
             }
         }
         k + n
+    }
+
+    /// The members `cell` holds beyond its in-place ones, appended to `spill`; out of line,
+    /// so the rare case does not take registers from the gather.
+    #[cold]
+    #[inline(never)]
+    fn append_spilled(&self, cell: usize, spill: &mut Vec<u32>) {
+        spill.extend_from_slice(&self.spill[cell]);
     }
 }
 
 /// The members of a stencil of at most 27 cells, gathered for a neighbour scan.
 #[derive(Debug, Clone)]
 pub(crate) struct Near {
-    /// In-place members of the cells, packed ([`CAPACITY`] words); only `..len` is
-    /// meaningful.
-    items: Vec<u32>,
+    /// In-place members of the cells, packed; only `..len` is meaningful.
+    items: Box<[u32; ROOM]>,
     len: usize,
     /// Members beyond the in-place ones of crowded cells.
     spill: Vec<u32>,
@@ -447,7 +461,7 @@ pub(crate) struct Near {
 impl Near {
     pub fn new() -> Self {
         Self {
-            items: vec![0; CAPACITY],
+            items: Box::new([0; ROOM]),
             len: 0,
             spill: Vec::new(),
             touching: Vec::new(),

@@ -1021,9 +1021,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         if touching.len() <= near.len() {
             touching.resize(near.len() + 1, (0, Quadratic::default()));
         }
+        // Slices in locals: the stores into `touching` cannot move them, so they stay in
+        // registers instead of being reloaded from `self` at every neighbour.
+        let (states, out): (&[State<V>], &mut [(u32, Quadratic)]) = (state, touching);
         let mut k = 0;
         for &j in near {
-            let (pj, vj) = state[j as usize].at(now, g, GRAVITY);
+            let (pj, vj) = states[j as usize].at(now, g, GRAVITY);
             let sigma = if UNIFORM {
                 sigma
             } else {
@@ -1038,7 +1041,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             // Written always, kept by advancing: no branch. Without gravity, i's own entry
             // has dv = v_i − v_i = 0 exactly, so b = 0 and it never touches; under gravity
             // that needs i's state to be at `now` exactly, so the test stays.
-            touching[k] = (j, q);
+            out[k] = (j, q);
             k += usize::from(q.touches() & (!GRAVITY || j as usize != i));
         }
         for &(j, q) in &touching[..k] {
