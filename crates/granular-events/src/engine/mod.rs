@@ -1015,7 +1015,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             near,
             ..
         } = self;
-        let g = *gravity;
+        let (g, images) = (*gravity, *images);
+        let bounds = images.bounds();
         let (inline, spill, touching) = near.parts();
         let near = if spilled { spill } else { inline };
         if touching.len() <= near.len() {
@@ -1033,7 +1034,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 a_i + radius[j as usize]
             };
             let dr = if WRAP {
-                images.nearest(me.pos - pj)
+                images.nearest_within(bounds, me.pos - pj)
             } else {
                 me.pos - pj
             };

@@ -55,19 +55,42 @@ pub(crate) struct Images<V> {
 }
 
 impl<V: Vector> Images<V> {
+    /// The minimum image of the separation `d`.
     #[inline]
-    pub fn nearest(&self, mut d: V) -> V {
+    pub fn nearest(&self, d: V) -> V {
         if self.any {
-            for a in 0..V::DIM {
-                if self.periodic[a] {
-                    let x = d.get(a);
-                    if x > self.half.get(a) {
-                        d.set(a, x - self.length.get(a));
-                    } else if x < -self.half.get(a) {
-                        d.set(a, x + self.length.get(a));
-                    }
-                }
+            self.nearest_within(self.bounds(), d)
+        } else {
+            d
+        }
+    }
+
+    /// Half box lengths along the periodic axes, ∞ along the others: the bounds
+    /// [`Self::nearest_within`] compares with, computed once per neighbour scan.
+    pub fn bounds(&self) -> V {
+        V::from_fn(|a| {
+            if self.any && self.periodic[a] {
+                self.half.get(a)
+            } else {
+                f64::INFINITY
             }
+        })
+    }
+
+    /// The minimum image of `d` with the axis flags folded into `bounds` (from
+    /// [`Self::bounds`]), so a scan tests no flag per pair: x − L where x > L/2, x + L
+    /// (as x − (−L), the same rounding) where x < −L/2, else x (as x − 0, exact); one
+    /// comparison per axis, a select rather than a branch on the separation.
+    #[inline]
+    pub fn nearest_within(&self, bounds: V, mut d: V) -> V {
+        for a in 0..V::DIM {
+            let (x, half) = (d.get(a), bounds.get(a));
+            let shift = if x.abs() > half {
+                self.length.get(a).copysign(x)
+            } else {
+                0.0
+            };
+            d.set(a, x - shift);
         }
         d
     }
