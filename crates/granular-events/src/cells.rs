@@ -395,11 +395,17 @@ impl<V: Vector> CellList<V> {
         let (items, spill) = (&mut *near.items, &mut near.spill);
         let mut k = 0;
         let xs = &ranges[0][..counts[0]];
+        // Three adjacent cells along x (no wrap there): one row, as in the interior.
+        let row_of_three = counts[0] == 3 && xs[2] == xs[0] + 2;
         for &z in &ranges[2][..counts[2]] {
             for &y in &ranges[1][..counts[1]] {
                 let row = self.dims[0] * (y + self.dims[1] * z);
-                for &x in xs {
-                    k = self.append::<1>((row + x) as usize, k, items, spill);
+                if row_of_three {
+                    k = self.append::<3>((row + xs[0]) as usize, k, items, spill);
+                } else {
+                    for &x in xs {
+                        k = self.append::<1>((row + x) as usize, k, items, spill);
+                    }
                 }
             }
         }
