@@ -1024,8 +1024,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
         // Slices in locals: the stores into `touching` cannot move them, so they stay in
         // registers instead of being reloaded from `self` at every neighbour.
-        let (states, radius, out): (&[State<V>], &[f64], &mut [(u32, Quadratic)]) =
-            (state, radius, touching);
+        let (states, out): (&[State<V>], &mut [(u32, Quadratic)]) = (state, touching);
         let mut k = 0;
         for &j in near {
             let (pj, vj) = states[j as usize].at(now, g, GRAVITY);
