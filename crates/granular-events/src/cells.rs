@@ -534,4 +534,78 @@ mod tests {
         // Outer faces of a non-periodic axis are at infinity.
         assert!(c.faces(0, 1).0.is_infinite() && (c.faces(0, 1).1 - 1.0).abs() < 1e-12);
     }
+
+    /// Every gather, of all adjacent cells and of each new layer, against the members
+    /// found by comparing the cell coordinates of all particles: each member exactly once,
+    /// and the wrap flag set exactly when the stencil crosses a periodic edge.
+    fn gathers_match_brute_force<V: Vector>(hi: V, periodic: [bool; 3], n: usize) {
+        let mut cells = CellList::<V>::new(V::ZERO, hi, 1.0, periodic, 10_000);
+        // A linear congruential sequence: crowded and empty cells alike.
+        let mut x: u64 = 12_345;
+        let mut uniform = || {
+            x = x
+                .wrapping_mul(6_364_136_223_846_793_005)
+                .wrapping_add(1_442_695_040_888_963_407);
+            (x >> 11) as f64 / (1u64 << 53) as f64
+        };
+        let pos: Vec<V> = (0..n)
+            .map(|_| V::from_fn(|a| uniform() * hi.get(a)))
+            .collect();
+        cells.fill(&pos);
+        let dims = cells.dims;
+        let mut near = Near::new();
+        let mut crowded = false;
+        for i in 0..n {
+            let ci = cells.places[i].cell;
+            let mut gathers = vec![None];
+            for axis in 0..V::DIM {
+                for dir in [-1, 1] {
+                    if let Some(layer) = cells.new_layer(i, axis, dir) {
+                        gathers.push(Some((axis, layer)));
+                    }
+                }
+            }
+            for only in gathers {
+                // Along each axis: the cells the stencil spans, and whether it crosses the edge.
+                let spans = |a: usize, c: i32| -> bool {
+                    match only {
+                        Some((axis, layer)) if axis == a => c == layer,
+                        _ => {
+                            (c - ci[a]).abs() <= 1
+                                || periodic[a] && (c - ci[a]).abs() == dims[a] - 1
+                        }
+                    }
+                };
+                let wraps = (0..V::DIM).any(|a| {
+                    periodic[a]
+                        && match only {
+                            Some((axis, layer)) if axis == a => (layer - ci[a]).abs() > 1,
+                            _ => {
+                                dims[a] == 2
+                                    || (dims[a] > 2 && (ci[a] == 0 || ci[a] == dims[a] - 1))
+                            }
+                        }
+                });
+                let expected: Vec<u32> = (0..n as u32)
+                    .filter(|&j| (0..V::DIM).all(|a| spans(a, cells.places[j as usize].cell[a])))
+                    .collect();
+                let found_wraps = cells.gather(i, only, &mut near);
+                crowded |= !near.spill.is_empty();
+                let mut found: Vec<u32> = near.members().copied().collect();
+                found.sort_unstable();
+                assert_eq!(found, expected, "particle {i} in {ci:?}, {only:?}");
+                assert_eq!(found_wraps, wraps, "particle {i} in {ci:?}, {only:?}");
+            }
+        }
+        assert!(crowded, "no cell held more than {INLINE} members");
+    }
+
+    #[test]
+    fn gathers_find_each_neighbour_once_in_2d_and_3d() {
+        use glam::DVec3;
+        gathers_match_brute_force(DVec3::new(7.0, 6.0, 5.0), [true, false, true], 400);
+        gathers_match_brute_force(DVec3::new(4.0, 2.0, 3.0), [true, true, false], 100);
+        gathers_match_brute_force(DVec2::new(8.0, 5.0), [true, true, false], 200);
+        gathers_match_brute_force(DVec2::new(6.0, 2.0), [false, true, false], 60);
+    }
 }
