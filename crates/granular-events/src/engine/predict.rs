@@ -196,6 +196,75 @@ mod tests {
     }
 
     #[test]
+    fn minimum_image_shifts_by_one_length_exactly() {
+        use glam::DVec3;
+        // Periodic along x (L = 10) and z (L = 7.3), not along y.
+        let length = DVec3::new(10.0, 4.0, 7.3);
+        let images = Images {
+            periodic: [true, false, true],
+            any: true,
+            length,
+            half: length * 0.5,
+        };
+        let bounds = images.bounds();
+        // The rule written out: x − L above L/2, x + L below −L/2, else x (bit for bit);
+        // values at and next to ±L/2, signed zeros, a non-periodic axis left alone.
+        let reference = |x: f64, a: usize| -> f64 {
+            let (l, h) = (length.get(a), 0.5 * length.get(a));
+            if a == 1 {
+                x
+            } else if x > h {
+                x - l
+            } else if x < -h {
+                x + l
+            } else {
+                x
+            }
+        };
+        let probes = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            3.65,
+            -3.65,
+            5.0,
+            -5.0,
+            5.0f64.next_up(),
+            (-5.0f64).next_down(),
+            3.65f64.next_up(),
+            9.999,
+            -9.999,
+            0.1 + 0.2,
+        ];
+        for &x in &probes {
+            for &y in &probes {
+                let d = DVec3::new(x, y, x);
+                let e = DVec3::new(reference(x, 0), reference(y, 1), reference(x, 2));
+                let got = images.nearest(d);
+                assert_eq!(
+                    got.to_array().map(f64::to_bits),
+                    e.to_array().map(f64::to_bits)
+                );
+                let within = images.nearest_within(bounds, d);
+                assert_eq!(
+                    within.to_array().map(f64::to_bits),
+                    e.to_array().map(f64::to_bits)
+                );
+            }
+        }
+        // Without periodic axes nothing moves.
+        let none = Images {
+            periodic: [false; 3],
+            any: false,
+            ..images
+        };
+        let d = DVec3::new(9.0, -9.0, 6.0);
+        assert_eq!(none.nearest(d), d);
+        assert_eq!(none.nearest_within(none.bounds(), d), d);
+    }
+
+    #[test]
     fn cell_exit_with_and_without_gravity() {
         let (t, d) = exit_time(0.5, 2.0, 0.0, 0.0, 1.0, false);
         assert!((t - 0.25).abs() < 1e-15 && d == 1);
