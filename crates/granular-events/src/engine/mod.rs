@@ -903,9 +903,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// keeping the still valid earlier predictions.
     fn predict_events(&mut self, i: usize, layer: Option<(usize, i32)>) {
         let layer = layer.filter(|&(axis, _)| self.cells.layers_distinct(axis));
-        let now = self.time;
-        let me = self.state[i];
-        let g_i = self.accel(i);
         let mut best = match layer {
             Some(_) => self.agenda[i].best(),
             None => Best::NONE,
@@ -945,6 +942,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             self.set_best(i, best);
             return;
         }
+        // Read only now: the pair scans change other particles' states, never i's.
+        let (now, me, g_i) = (self.time, self.state[i], self.accel(i));
         let a_i = self.radius_of(i);
         let flight = Flight {
             t0: now,
