@@ -54,6 +54,15 @@ pub trait CollisionLaw<V: Vector, S: Spin>: Copy + Debug + Send + Sync {
     #[must_use]
     fn restitution(&self, approach_speed: f64) -> f64;
 
+    /// True if no collision under this law changes the kinetic energy (translational and
+    /// rotational) of an approaching pair. An event-driven engine needs no collapse
+    /// detector then: without dissipation there is no inelastic collapse. The default,
+    /// false, is always safe.
+    #[must_use]
+    fn conserves_energy(&self) -> bool {
+        false
+    }
+
     /// [`collide`](Self::collide), then [`Outcome::apply`] to the two bodies.
     ///
     /// # Errors

@@ -18,6 +18,14 @@ pub trait NormalRestitution: Copy + Debug + Send + Sync + 'static {
     /// The coefficient of normal restitution at approach speed `approach_speed`.
     #[must_use]
     fn at(&self, approach_speed: f64) -> f64;
+
+    /// True if e_n = 1 at every approach speed: collisions under this law dissipate no
+    /// normal energy. The default, false, is always safe (it only costs an event-driven
+    /// engine its collapse detector).
+    #[must_use]
+    fn is_elastic(&self) -> bool {
+        false
+    }
 }
 
 /// A constant coefficient, whatever the speed.
@@ -34,6 +42,11 @@ impl NormalRestitution for Restitution {
     #[inline]
     fn at(&self, _approach_speed: f64) -> f64 {
         self.get()
+    }
+
+    #[inline]
+    fn is_elastic(&self) -> bool {
+        self.get() >= 1.0
     }
 }
 
@@ -91,5 +104,10 @@ impl<R: NormalRestitution> NormalRestitution for Threshold<R> {
         } else {
             self.inner.at(approach_speed)
         }
+    }
+
+    #[inline]
+    fn is_elastic(&self) -> bool {
+        self.inner.is_elastic()
     }
 }

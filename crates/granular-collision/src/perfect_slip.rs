@@ -72,4 +72,10 @@ impl<V: Vector, S: Spin, R: NormalRestitution> CollisionLaw<V, S> for PerfectSli
     fn restitution(&self, approach_speed: f64) -> f64 {
         self.normal.at(approach_speed)
     }
+
+    /// Elastic normal restitution: the tangential velocities and spins never change.
+    #[inline]
+    fn conserves_energy(&self) -> bool {
+        self.normal.is_elastic()
+    }
 }

@@ -76,4 +76,11 @@ impl<V: Vector, R: NormalRestitution> CollisionLaw<V, Spinning> for RoughSpheres
     fn restitution(&self, approach_speed: f64) -> f64 {
         self.normal.at(approach_speed)
     }
+
+    /// Elastic in the normal direction and β = ±1 (smooth or perfectly rough): the
+    /// tangential relative velocity at contact keeps its magnitude.
+    #[inline]
+    fn conserves_energy(&self) -> bool {
+        self.normal.is_elastic() && self.beta.get().abs() >= 1.0
+    }
 }

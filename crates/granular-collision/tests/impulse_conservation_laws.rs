@@ -503,3 +503,84 @@ fn coulomb_with_viscoelastic_restitution() {
         },
     );
 }
+
+/// Kinetic energy before and after a collision of an approaching pair under `law`.
+fn energies<V: Vector, S: Spin, L: CollisionLaw<V, S>>(
+    law: &L,
+    (mut i, mut j): (Body<V, S>, Body<V, S>),
+    n: UnitVector<V>,
+) -> (f64, f64) {
+    let e0 = kinetic_energy(&i) + kinetic_energy(&j);
+    law.resolve(&mut i, &mut j, n).expect("valid collision");
+    (e0, kinetic_energy(&i) + kinetic_energy(&j))
+}
+
+/// A law that claims to conserve energy keeps the pair's kinetic energy (computed here from
+/// the bodies) to roundoff; one that dissipates does not claim it, and loses energy in a
+/// head-on approach.
+fn energy_claims<V: Dim>(p: &Pair, e: f64, v_min: f64) -> Result<(), TestCaseError> {
+    let n = normal::<V>(p);
+    let elastic = Restitution::ELASTIC;
+    let smooth = TangentialRestitution::new(-1.0).expect("β = −1");
+    let rough = TangentialRestitution::new(1.0).expect("β = 1");
+    let threshold = Threshold::new(elastic, v_min).expect("v_min ≥ 0");
+    let claims: [(bool, (f64, f64)); 5] = [
+        (
+            CollisionLaw::<V, Spinless>::conserves_energy(&PerfectSlip::new(elastic)),
+            energies(&PerfectSlip::new(elastic), spinless::<V>(p), n),
+        ),
+        (
+            CollisionLaw::<V, Spinless>::conserves_energy(&PerfectSlip::new(threshold)),
+            energies(&PerfectSlip::new(threshold), spinless::<V>(p), n),
+        ),
+        (
+            CollisionLaw::<V, Spinning>::conserves_energy(&RoughSpheres::new(elastic, smooth)),
+            energies(&RoughSpheres::new(elastic, smooth), spinning::<V>(p), n),
+        ),
+        (
+            CollisionLaw::<V, Spinning>::conserves_energy(&RoughSpheres::new(elastic, rough)),
+            energies(&RoughSpheres::new(elastic, rough), spinning::<V>(p), n),
+        ),
+        (
+            CollisionLaw::<V, Spinning>::conserves_energy(&Stick::new(elastic)),
+            energies(&Stick::new(elastic), spinning::<V>(p), n),
+        ),
+    ];
+    for (claim, (e0, e1)) in claims {
+        if claim {
+            close(
+                e1,
+                e0,
+                1e-13,
+                e0,
+                "kinetic energy of an energy-conserving law",
+            )?;
+        }
+    }
+    prop_assert!(claims[..4].iter().all(|c| c.0), "elastic laws claim it");
+    // Dissipative laws never claim it: sticking destroys the tangential motion.
+    prop_assert!(!claims[4].0, "stick claims to conserve energy");
+    let inelastic = Restitution::new(e.min(0.99)).expect("e < 1");
+    prop_assert!(!CollisionLaw::<V, Spinless>::conserves_energy(
+        &PerfectSlip::new(inelastic)
+    ));
+    prop_assert!(!CollisionLaw::<V, Spinning>::conserves_energy(
+        &RoughSpheres::new(elastic, TangentialRestitution::new(0.5).expect("β = 0.5"))
+    ));
+    prop_assert!(!CollisionLaw::<V, Spinless>::conserves_energy(
+        &PerfectSlip::new(Threshold::new(inelastic, v_min).expect("v_min ≥ 0"))
+    ));
+    Ok(())
+}
+
+#[test]
+fn energy_conserving_laws_conserve_energy() {
+    property(
+        "energy claims",
+        (pair(), unit_interval(), 0.0..3.0f64),
+        |(p, e, v_min)| {
+            energy_claims::<DVec2>(&p, e, v_min)?;
+            energy_claims::<DVec3>(&p, e, v_min)
+        },
+    );
+}

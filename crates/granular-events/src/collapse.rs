@@ -21,6 +21,13 @@
 //!
 //! What happens then is the [`CollapsePolicy`]. The defaults fire well before roundoff
 //! matters and never on an elastic or a cooling gas (see docs/validation.md).
+//!
+//! Only dissipation makes a collapse: when the particle law and (if there are walls) the
+//! wall law conserve energy ([`CollisionLaw::conserves_energy`]), the engine keeps no
+//! per-particle history and runs only the stall guard (4.), counting consecutive
+//! collisions without the time advancing.
+//!
+//! [`CollisionLaw::conserves_energy`]: granular_collision::CollisionLaw::conserves_energy
 
 use granular_core::ParameterError;
 use granular_core::params::{in_range, positive};

@@ -556,6 +556,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
                 .filter(|&a| column.iter().all(|&b| b.to_bits() == a.to_bits()))
         };
         let uniform_body = same(&inv_mass).zip(same(&radius));
+        // Without dissipation there is no inelastic collapse: the detector's per-particle
+        // history (a cache line read and written for both partners of every collision) is
+        // not kept. The wall law only matters when there are walls.
+        let conserves_energy = CollisionLaw::<V, S>::conserves_energy(&self.law)
+            && (scene.walls().is_empty() || CollisionLaw::<V, S>::conserves_energy(&self.wall_law));
         let mut engine = EventDriven {
             uniform_body,
             uniform_radius: same(&radius).map(|a| 2.0 * a),
@@ -573,7 +578,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             wall_law: self.wall_law,
             time: 0.0,
             state,
-            collisions_of: vec![0; n],
+            collisions_high: vec![0; n],
             agenda: vec![Agenda::NONE; n],
             queue: Q::with_particles(n),
             cells,
@@ -582,7 +587,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             has_gravity: gravity.length_squared() > 0.0,
             lookahead,
             detector: self.detector,
-            tracks: vec![Track::new(); n],
+            tracks: if conserves_energy {
+                Vec::new()
+            } else {
+                vec![Track::new(); n]
+            },
+            last_collision: f64::NEG_INFINITY,
             policy,
             tc,
             elastic_below,
@@ -722,8 +732,10 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     /// Internal index of each scene particle (the scene index of an internal particle is
     /// the label of its place in `cells`).
     rank: Vec<u32>,
-    /// Collisions of each particle (its low 32 bits also in [`Agenda::own`]).
-    collisions_of: Vec<u64>,
+    /// How often each particle's collision counter [`Agenda::own`] wrapped around: its
+    /// collisions are `collisions_high << 32 | own`. Written once per 2³² collisions, so a
+    /// collision touches no line for its count beyond the agenda it writes anyway.
+    collisions_high: Vec<u32>,
     agenda: Vec<Agenda>,
     queue: Q,
     cells: CellList<V>,
@@ -732,7 +744,11 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     has_gravity: bool,
     lookahead: f64,
     detector: CollapseDetector,
+    /// The detector's history of each particle; empty when the laws conserve energy (no
+    /// dissipation, no inelastic collapse: only the stall guard runs, which needs none).
     tracks: Vec<Track>,
+    /// Time of the last collision, for the stall guard of energy-conserving laws.
+    last_collision: f64,
     policy: CollapsePolicy,
     tc: Option<f64>,
     elastic_below: Option<f64>,
@@ -761,7 +777,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// Particle–particle and particle–wall collisions of particle `i` so far.
     #[must_use]
     pub fn collisions_of(&self, i: usize) -> u64 {
-        self.collisions_of[self.rank[i] as usize]
+        let k = self.rank[i] as usize;
+        u64::from(self.collisions_high[k]) << 32 | u64::from(self.agenda[k].own)
     }
 
     /// Translational kinetic energy now (kept up to date at every collision).

@@ -16,7 +16,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// TC model or the velocity threshold.
     #[inline]
     fn forced_elastic(&self, i: usize, j: Option<usize>, speed: f64) -> bool {
-        if let Some(tc) = self.tc {
+        if let Some(tc) = self.tc.filter(|_| !self.tracks.is_empty()) {
             let recent = |k: usize| self.time - self.tracks[k].last() < tc;
             if recent(i) || j.is_some_and(recent) {
                 return true;
@@ -66,9 +66,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             self.after_hit_while_resting(i);
             self.after_hit_while_resting(j);
         }
-        let closing = -g_n;
-        self.check_collapse(i, Some(j), closing)?;
-        self.check_collapse(j, Some(i), closing)?;
+        if self.tracks.is_empty() {
+            self.check_stall_globally(i, Some(j))?;
+        } else {
+            self.check_collapse(i, Some(j), -g_n)?;
+            self.check_collapse(j, Some(i), -g_n)?;
+        }
         self.predict(i);
         self.predict(j);
         Ok(())
@@ -77,8 +80,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// One more collision of particle `i`: its predictions dated before are stale.
     #[inline]
     fn count_collision(&mut self, i: usize) {
-        self.collisions_of[i] += 1;
-        self.agenda[i].own = self.collisions_of[i] as u32;
+        let own = self.agenda[i].own.wrapping_add(1);
+        self.agenda[i].own = own;
+        if own == 0 {
+            self.collisions_high[i] += 1;
+        }
     }
 
     pub(super) fn wall_collision(&mut self, i: usize, w: usize) -> Result<(), EventsError> {
@@ -103,7 +109,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.run.dissipated += dissipated;
         self.run.wall_collisions += 1;
         self.count_collision(i);
-        self.check_collapse(i, None, -g_n)?;
+        if self.tracks.is_empty() {
+            self.check_stall_globally(i, None)?;
+        } else {
+            self.check_collapse(i, None, -g_n)?;
+        }
         self.predict(i);
         Ok(())
     }
@@ -187,6 +197,26 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         } else {
             self.stalled = 0;
         }
+        Ok(())
+    }
+
+    /// The stall guard without per-particle histories (energy-conserving laws): counts
+    /// consecutive collisions at which the time did not advance since the previous one.
+    fn check_stall_globally(
+        &mut self,
+        i: usize,
+        partner: Option<usize>,
+    ) -> Result<(), EventsError> {
+        let now = self.time;
+        if now - self.last_collision <= 4.0 * f64::EPSILON * now.abs() {
+            self.stalled += 1;
+            if self.stalled >= self.detector.stall_events() {
+                return Err(self.collapse(i, partner, CollapseReason::Stalled));
+            }
+        } else {
+            self.stalled = 0;
+        }
+        self.last_collision = now;
         Ok(())
     }
 
@@ -301,4 +331,34 @@ fn elastic<V: Vector, S: Spin>(i: &mut Body<V, S>, j: &mut Body<V, S>, n: V) -> 
     i.velocity += impulse * i.inv_mass;
     j.velocity -= impulse * j.inv_mass;
     (impulse, 0.0)
+}
+
+#[cfg(test)]
+mod tests {
+    use glam::DVec2;
+    use granular_collision::PerfectSlip;
+    use granular_core::Restitution;
+    use granular_scene::{ParticleInit, Scene};
+
+    use crate::EventDriven;
+
+    /// The collision count lives in 32 bits in the agenda and carries into a column written
+    /// once per 2³² collisions: counting past 2³² − 1 gives 2³², not 0.
+    #[test]
+    fn collision_counts_carry_past_32_bits() {
+        let inits = [0.0, 3.0].map(|x| ParticleInit::new(DVec2::new(x, 0.0), 0.5));
+        let scene = Scene::<DVec2>::builder().particles(inits).build().unwrap();
+        let mut engine = EventDriven::builder(scene, PerfectSlip::new(Restitution::ELASTIC))
+            .build()
+            .unwrap();
+        let k = engine.rank[1] as usize;
+        engine.agenda[k].own = u32::MAX - 1;
+        engine.count_collision(k);
+        assert_eq!(engine.collisions_of(1), u64::from(u32::MAX));
+        engine.count_collision(k);
+        assert_eq!(engine.collisions_of(1), 1 << 32);
+        engine.count_collision(k);
+        assert_eq!(engine.collisions_of(1), (1 << 32) + 1);
+        assert_eq!(engine.collisions_of(0), 0);
+    }
 }

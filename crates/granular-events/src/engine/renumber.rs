@@ -69,7 +69,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         permute(&mut self.inv_mass, &order);
         permute(&mut self.inv_inertia, &order);
         permute(&mut self.omega, &order);
-        permute(&mut self.collisions_of, &order);
+        permute(&mut self.collisions_high, &order);
         permute(&mut self.agenda, &order);
         permute(&mut self.tracks, &order);
         permute(&mut self.resting, &order);
