@@ -28,6 +28,9 @@ struct Cell {
 /// recomputed from a position, so roundoff cannot put a particle in two minds), and a label
 /// its owner gives it — the engine keeps the user's index of the particle there, read with
 /// the coordinates at the particle's every event instead of from an array of its own.
+///
+/// The owner stores the places (the engine in each particle's agenda record, which every
+/// event reads anyway) and hands them to the list's methods.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(16))]
 pub(crate) struct Place {
@@ -47,8 +50,6 @@ pub(crate) struct CellList<V: Vector> {
     cells: Vec<Cell>,
     /// Members beyond [`INLINE`], per cell (empty unless a cell overflows).
     spill: Vec<Vec<u32>>,
-    /// Cell coordinates and label of each particle.
-    pub places: Vec<Place>,
     /// Index offsets of the 3^d cells around an interior cell, x fastest.
     stencil: Vec<isize>,
     /// Index offsets of the layer of 3^(d−1) cells at ∓1 (`[axis][0]`) and ±1 (`[axis][1]`)
@@ -103,7 +104,6 @@ impl<V: Vector> CellList<V> {
             periodic,
             cells: vec![Cell::default(); total],
             spill: Vec::new(),
-            places: Vec::new(),
             stencil: stencil::<V>(dims, None),
             layers: core::array::from_fn(|a| [-1, 1].map(|dir| stencil::<V>(dims, Some((a, dir))))),
         }
@@ -133,10 +133,10 @@ impl<V: Vector> CellList<V> {
         (c[0] + self.dims[0] * (c[1] + self.dims[1] * c[2])) as usize
     }
 
-    /// Inserts particles `0..positions.len()` at their positions, each labelled with its
-    /// index.
-    pub fn fill(&mut self, positions: &[V]) {
-        self.places = positions
+    /// Inserts particles `0..positions.len()` at their positions and returns their places,
+    /// each labelled with its index.
+    pub fn fill(&mut self, positions: &[V]) -> Vec<Place> {
+        let places: Vec<Place> = positions
             .iter()
             .enumerate()
             .map(|(i, &p)| Place {
@@ -144,10 +144,10 @@ impl<V: Vector> CellList<V> {
                 label: i as u32,
             })
             .collect();
-        for i in 0..positions.len() {
-            let cell = self.index(self.places[i].cell);
-            self.insert(cell, i as u32);
+        for (i, place) in places.iter().enumerate() {
+            self.insert(self.index(place.cell), i as u32);
         }
+        places
     }
 
     fn insert(&mut self, cell: usize, i: u32) {
@@ -184,12 +184,13 @@ impl<V: Vector> CellList<V> {
         }
     }
 
-    /// Moves particle `i` one cell along `axis` in direction `dir` (±1). Returns the shift
-    /// (−L, 0 or +L along `axis`) to add to its position when it crossed a periodic boundary.
-    pub fn step(&mut self, i: usize, axis: usize, dir: i32) -> f64 {
-        let old = self.index(self.places[i].cell);
+    /// Moves particle `i`, at `place`, one cell along `axis` in direction `dir` (±1).
+    /// Returns the shift (−L, 0 or +L along `axis`) to add to its position when it crossed
+    /// a periodic boundary.
+    pub fn step(&mut self, i: usize, place: &mut Place, axis: usize, dir: i32) -> f64 {
+        let old = self.index(place.cell);
         self.remove(old, i as u32);
-        let mut k = self.places[i].cell[axis] + dir;
+        let mut k = place.cell[axis] + dir;
         let mut shift = 0.0;
         let length = self.side.get(axis) * f64::from(self.dims[axis]);
         if k < 0 {
@@ -199,8 +200,8 @@ impl<V: Vector> CellList<V> {
             k -= self.dims[axis];
             shift = -length;
         }
-        self.places[i].cell[axis] = k;
-        let new = self.index(self.places[i].cell);
+        place.cell[axis] = k;
+        let new = self.index(place.cell);
         self.insert(new, i as u32);
         shift
     }
@@ -209,7 +210,7 @@ impl<V: Vector> CellList<V> {
     /// order within a cell: `order[new] = old`, the permutation that numbers the particles
     /// in cell order. O(N + cells), no sort.
     pub fn cell_order(&self) -> Vec<u32> {
-        let mut order = Vec::with_capacity(self.places.len());
+        let mut order = Vec::new();
         for (c, cell) in self.cells.iter().enumerate() {
             let len = cell.len as usize;
             order.extend_from_slice(&cell.items[..len.min(INLINE)]);
@@ -220,11 +221,9 @@ impl<V: Vector> CellList<V> {
         order
     }
 
-    /// Follows a renumbering of the particles: `order[new] = old` and `new_index[old] =
-    /// new`. Places (coordinates and labels) move with their particles, members are renamed
-    /// in place.
-    pub fn renumber(&mut self, order: &[u32], new_index: &[u32]) {
-        self.places = order.iter().map(|&old| self.places[old as usize]).collect();
+    /// Follows a renumbering of the particles, `new_index[old] = new`: members are renamed
+    /// in place (the places move with their owner's records).
+    pub fn renumber(&mut self, new_index: &[u32]) {
         for cell in &mut self.cells {
             let len = (cell.len as usize).min(INLINE);
             for i in &mut cell.items[..len] {
@@ -236,11 +235,11 @@ impl<V: Vector> CellList<V> {
         }
     }
 
-    /// Lower and upper face of particle `i`'s cell along `axis`; ∓∞ for the outer faces of
+    /// Lower and upper face along `axis` of the cell at `place`; ∓∞ for the outer faces of
     /// the first and last cell of a non-periodic axis.
     #[inline]
-    pub fn faces(&self, i: usize, axis: usize) -> (f64, f64) {
-        let k = self.places[i].cell[axis];
+    pub fn faces(&self, place: &Place, axis: usize) -> (f64, f64) {
+        let k = place.cell[axis];
         let s = self.side.get(axis);
         let lo = self.lo.get(axis) + f64::from(k) * s;
         let hi = lo + s;
@@ -258,18 +257,25 @@ impl<V: Vector> CellList<V> {
         }
     }
 
-    /// Calls `f(j)` for every particle j ≠ i in the cells adjacent to i's (each once).
+    /// Calls `f(j)` for every particle j ≠ i in the cells adjacent to i's `place` (each
+    /// once).
     #[inline]
-    pub fn for_each_neighbour(&self, i: usize, f: impl FnMut(usize)) {
-        self.scan(i, None, f);
+    pub fn for_each_neighbour(&self, i: usize, place: &Place, mut f: impl FnMut(usize)) {
+        let mut near = Near::new();
+        self.gather(place.cell, None, &mut near);
+        for &j in near.members() {
+            if j as usize != i {
+                f(j as usize);
+            }
+        }
     }
 
-    /// The layer of cells along `axis` that became adjacent when particle `i` stepped in
-    /// direction `dir`; `None` beyond the edge of a non-periodic axis.
+    /// The layer of cells along `axis` that became adjacent when a particle at `place`
+    /// stepped in direction `dir`; `None` beyond the edge of a non-periodic axis.
     #[inline]
-    pub fn new_layer(&self, i: usize, axis: usize, dir: i32) -> Option<i32> {
+    pub fn new_layer(&self, place: &Place, axis: usize, dir: i32) -> Option<i32> {
         let d = self.dims[axis];
-        let layer = self.places[i].cell[axis] + dir;
+        let layer = place.cell[axis] + dir;
         if self.periodic[axis] {
             Some(layer.rem_euclid(d))
         } else {
@@ -284,27 +290,15 @@ impl<V: Vector> CellList<V> {
         !(self.periodic[axis] && self.dims[axis] < 4)
     }
 
-    #[inline]
-    fn scan(&self, i: usize, only: Option<(usize, i32)>, mut f: impl FnMut(usize)) {
-        let mut near = Near::new();
-        self.gather(i, only, &mut near);
-        for &j in near.members() {
-            if j as usize != i {
-                f(j as usize);
-            }
-        }
-    }
-
-    /// Collects the members of the cells adjacent to particle `i`'s (its own included, so
-    /// `i` is among them), or — with `only = Some((axis, layer))` — of the adjacent cells in
+    /// Collects the members of the cells adjacent to cell `c` (its own included, so a
+    /// particle there is among them), or — with `only = Some((axis, layer))` — of the adjacent cells in
     /// layer `layer` along `axis`, into `near`. Returns true if the stencil wrapped around a
     /// periodic edge (the members then need the minimum image).
     ///
     /// Each cell's in-place array is copied whole (one fixed-size copy, no branch on its
     /// length) and the write position advances by its length.
     #[inline]
-    pub fn gather(&self, i: usize, only: Option<(usize, i32)>, near: &mut Near) -> bool {
-        let c = self.places[i].cell;
+    pub fn gather(&self, c: [i32; 3], only: Option<(usize, i32)>, near: &mut Near) -> bool {
         near.spill.clear();
         if let Some(base) = self.interior(c) {
             // The common case: fixed offsets, no wrap-around, no clipping.
@@ -448,31 +442,32 @@ mod tests {
             DVec2::new(9.5, 1.5),
             DVec2::new(5.0, 5.0),
         ];
-        c.fill(&pos);
+        let mut places = c.fill(&pos);
         let mut seen = Vec::new();
-        c.for_each_neighbour(0, |j| seen.push(j));
+        c.for_each_neighbour(0, &places[0], |j| seen.push(j));
         assert_eq!(seen, vec![1]); // across the periodic x edge, not the far one
         // Leaving cell 0 downwards along x wraps to cell 9 and shifts the position by +L.
-        let shift = c.step(0, 0, -1);
-        assert!((shift - 10.0).abs() < 1e-12 && c.places[0].cell[0] == 9);
+        let shift = c.step(0, &mut places[0], 0, -1);
+        assert!((shift - 10.0).abs() < 1e-12 && places[0].cell[0] == 9);
         // More members than fit in place spill over and come back out intact.
         let crowd: Vec<DVec2> = (0..20)
             .map(|k| DVec2::new(5.0 + 0.01 * f64::from(k), 5.5))
             .collect();
         let mut d = CellList::<DVec2>::new(DVec2::ZERO, DVec2::splat(10.0), 1.0, [false; 3], 1000);
-        d.fill(&crowd);
+        let mut crowded = d.fill(&crowd);
         let mut seen = Vec::new();
-        d.for_each_neighbour(0, |j| seen.push(j));
+        d.for_each_neighbour(0, &crowded[0], |j| seen.push(j));
         seen.sort_unstable();
         assert_eq!(seen, (1..20).collect::<Vec<_>>());
-        d.step(3, 0, 1);
-        d.step(3, 0, -1);
-        d.step(15, 1, 1);
+        d.step(3, &mut crowded[3], 0, 1);
+        d.step(3, &mut crowded[3], 0, -1);
+        d.step(15, &mut crowded[15], 1, 1);
         let mut seen = Vec::new();
-        d.for_each_neighbour(0, |j| seen.push(j));
+        d.for_each_neighbour(0, &crowded[0], |j| seen.push(j));
         seen.sort_unstable();
         assert_eq!(seen, (1..20).collect::<Vec<_>>());
         // Outer faces of a non-periodic axis are at infinity.
-        assert!(c.faces(0, 1).0.is_infinite() && (c.faces(0, 1).1 - 1.0).abs() < 1e-12);
+        let faces = c.faces(&places[0], 1);
+        assert!(faces.0.is_infinite() && (faces.1 - 1.0).abs() < 1e-12);
     }
 }

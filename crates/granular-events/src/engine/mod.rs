@@ -35,7 +35,7 @@ use granular_scene::wall::{Flight, Impact, Motion, WallKind};
 use granular_scene::{BackwardsInTime, Engine, ParryVector, Scene, SceneWall, Wall};
 
 use crate::calendar::{EventCalendar, TournamentTree};
-use crate::cells::{CellList, Near};
+use crate::cells::{CellList, Near, Place};
 use crate::collapse::{CollapseDetector, CollapsePolicy, Track};
 use crate::error::EventsError;
 use crate::stats::Stats;
@@ -84,9 +84,10 @@ struct Crossing {
 }
 
 /// A particle's pending predictions, its two earliest events ([`Best`]) and its
-/// [`Crossing`], and its own collision counter, packed into one record of a cache line: an
-/// event reads all of it (separate arrays of the predictions cost ≈ 1.4 lines; the counter
-/// in an array of its own one more miss per partner).
+/// [`Crossing`], its own collision counter and its place in the cell list, packed into one
+/// record of a cache line: an event reads all of it (separate arrays of the predictions
+/// cost ≈ 1.4 lines; the counter in an array of its own one more miss per partner, the
+/// place one more per event).
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 struct Agenda {
@@ -104,7 +105,12 @@ struct Agenda {
     second_kind: Kind,
     axis: u8,
     dir: i8,
+    /// Cell coordinates and the scene's index of the particle.
+    place: Place,
 }
+
+// One cache line exactly: the place fills the 16 bytes the predictions leave.
+const _: () = assert!(core::mem::size_of::<Agenda>() == 64);
 
 impl Agenda {
     const NONE: Self = Self {
@@ -120,6 +126,10 @@ impl Agenda {
         second_kind: Kind::None,
         axis: 0,
         dir: 0,
+        place: Place {
+            cell: [0; 3],
+            label: 0,
+        },
     };
 
     #[inline]
@@ -502,19 +512,19 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             }
         }
         let mut cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
-        cells.fill(p.positions());
+        let places = cells.fill(p.positions());
         let images = Images {
             periodic,
             any: periodic.iter().any(|&x| x),
             length,
             half: length * 0.5,
         };
-        check_start(&scene, &cells, &images)?;
+        check_start(&scene, &cells, &places, &images)?;
         // Internally the particles are numbered cell by cell (unless told otherwise), so the
         // neighbours an event scans lie in a few runs of memory rather than all over it.
         let mut order: Vec<u32> = (0..n as u32).collect();
         if self.spatial_order {
-            order.sort_by_key(|&i| cells.index(cells.places[i as usize].cell));
+            order.sort_by_key(|&i| cells.index(places[i as usize].cell));
         }
         let mut rank = vec![0u32; n];
         for (k, &i) in order.iter().enumerate() {
@@ -532,10 +542,18 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             .collect();
         let positions: Vec<V> = state.iter().map(|s| s.pos).collect();
         cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
-        cells.fill(&positions);
-        for (place, &user) in cells.places.iter_mut().zip(&order) {
-            place.label = user;
-        }
+        let agenda = cells
+            .fill(&positions)
+            .into_iter()
+            .zip(&order)
+            .map(|(place, &user)| Agenda {
+                place: Place {
+                    label: user,
+                    ..place
+                },
+                ..Agenda::NONE
+            })
+            .collect();
         let gravity = scene.gravity().unwrap_or(V::ZERO);
         let lookahead = self.lookahead.map_or_else(
             || default_lookahead(&scene, d_max),
@@ -579,7 +597,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             time: 0.0,
             state,
             collisions_high: vec![0; n],
-            agenda: vec![Agenda::NONE; n],
+            agenda,
             queue: Q::with_particles(n),
             cells,
             images,
@@ -666,13 +684,14 @@ fn default_lookahead<V: ParryVector, S: Spin>(
 fn check_start<V: ParryVector, S: Spin>(
     scene: &Scene<V, S>,
     cells: &CellList<V>,
+    places: &[Place],
     images: &Images<V>,
 ) -> Result<(), EventsError> {
     let p = scene.particles();
     let (pos, radii) = (p.positions(), p.radii());
     let mut worst: Option<(usize, usize, f64, f64)> = None;
     for i in 0..p.len() {
-        cells.for_each_neighbour(i, |j| {
+        cells.for_each_neighbour(i, &places[i], |j| {
             if j > i {
                 let sigma = radii[i] + radii[j];
                 let d = images.nearest(pos[i] - pos[j]).length();
@@ -854,7 +873,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// The scene's index of internal particle `i`.
     #[inline]
     fn user(&self, i: usize) -> usize {
-        self.cells.places[i].label as usize
+        self.agenda[i].place.label as usize
     }
 
     /// Radius of particle `i` (no load when all radii are equal).
@@ -895,7 +914,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             dir: 0,
         };
         for axis in 0..V::DIM {
-            let (lo, hi) = self.cells.faces(i, axis);
+            let (lo, hi) = self.cells.faces(&self.agenda[i].place, axis);
             let (s, dir) = exit_time(
                 me.pos.get(axis),
                 me.vel.get(axis),
@@ -929,13 +948,18 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         };
         let resting_any = !self.resting.is_empty();
         let only = match layer {
-            Some((axis, dir)) => self.cells.new_layer(i, axis, dir).map(|l| Some((axis, l))),
+            Some((axis, dir)) => self
+                .cells
+                .new_layer(&self.agenda[i].place, axis, dir)
+                .map(|l| Some((axis, l))),
             None => Some(None),
         };
         // None: stepped to the edge of a non-periodic axis, no new cells.
         if let Some(only) = only {
             let mut near = core::mem::replace(&mut self.near, Near::none());
-            let wraps = self.cells.gather(i, only, &mut near);
+            let wraps = self
+                .cells
+                .gather(self.agenda[i].place.cell, only, &mut near);
             let (inline, spill, touching) = near.parts();
             best = match (self.has_gravity, wraps) {
                 (false, false) => self.scan_pairs::<false, false>(i, inline, touching, best),
@@ -1102,8 +1126,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let bounds = *self.scene.boundaries();
         let p = self.scene.particles_mut();
         let (pos, vel) = p.kinematics_mut();
-        for (s, place) in self.state.iter().zip(&self.cells.places) {
-            let i = place.label;
+        for (s, a) in self.state.iter().zip(&self.agenda) {
+            let i = a.place.label;
             let (x, v) = (&mut pos[i as usize], &mut vel[i as usize]);
             *x = s.pos;
             *v = s.vel;
@@ -1112,8 +1136,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
         if S::ROTATES {
             let omegas = p.omegas_mut();
-            for (w, place) in self.omega.iter().zip(&self.cells.places) {
-                omegas[place.label as usize] = *w;
+            for (w, a) in self.omega.iter().zip(&self.agenda) {
+                omegas[a.place.label as usize] = *w;
             }
         }
     }
@@ -1126,7 +1150,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             self.run.crossings += 1;
             self.bring(i);
             let (axis, dir) = (usize::from(crossing.axis), i32::from(crossing.dir));
-            let shift = self.cells.step(i, axis, dir);
+            let shift = self.cells.step(i, &mut self.agenda[i].place, axis, dir);
             if shift != 0.0 {
                 let s = &mut self.state[i];
                 s.pos.set(axis, s.pos.get(axis) + shift);

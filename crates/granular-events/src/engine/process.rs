@@ -273,11 +273,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     pub(super) fn predict_resting_pairs(&mut self, i: usize, mut best: Best) -> Best {
         let now = self.time;
         let mut partners = Vec::new();
-        self.cells.for_each_neighbour(i, |j| {
-            if self.resting[i].length_squared() > 0.0 || self.resting[j].length_squared() > 0.0 {
-                partners.push(j);
-            }
-        });
+        self.cells
+            .for_each_neighbour(i, &self.agenda[i].place, |j| {
+                if self.resting[i].length_squared() > 0.0 || self.resting[j].length_squared() > 0.0
+                {
+                    partners.push(j);
+                }
+            });
         for j in partners {
             let (gi, gj) = (self.accel(i), self.accel(j));
             let (si, sj) = (self.state[i], self.state[j]);

@@ -84,7 +84,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         for r in &mut self.rank {
             *r = new_index[*r as usize];
         }
-        self.cells.renumber(&order, &new_index);
+        self.cells.renumber(&new_index);
         self.queue = Q::with_particles(order.len());
         for (i, &t) in times.iter().enumerate() {
             if t < f64::INFINITY {
