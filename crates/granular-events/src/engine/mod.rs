@@ -40,7 +40,7 @@ use crate::collapse::{CollapseDetector, CollapsePolicy, Track};
 use crate::error::EventsError;
 use crate::stats::Stats;
 
-pub(crate) use predict::{Images, Quadratic, State, exit_time};
+pub(crate) use predict::{Images, Quadratic, State, bound_above, exit_time};
 
 /// Largest overlap of two particles accepted at the start, relative to their contact
 /// distance a_i + a_j (and the largest penetration of a wall, relative to the radius).
@@ -84,10 +84,10 @@ struct Crossing {
 }
 
 /// A particle's pending predictions, its two earliest events ([`Best`]) and its
-/// [`Crossing`], its own collision counter and its place in the cell list, packed into one
-/// record of a cache line: an event reads all of it (separate arrays of the predictions
-/// cost ≈ 1.4 lines; the counter in an array of its own one more miss per partner, the
-/// place one more per event).
+/// [`Crossing`], and its place in the cell list, packed into one record of a cache line:
+/// an event reads all of it (separate arrays of the predictions cost ≈ 1.4 lines, the
+/// place in an array of its own one more per event). The collision counter that dates
+/// predictions is in the [`State`], which a neighbour scan reads anyway.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 struct Agenda {
@@ -98,9 +98,6 @@ struct Agenda {
     count: u32,
     second_partner: u32,
     second_count: u32,
-    /// The low 32 bits of the particle's collision count, which date predictions (a
-    /// prediction whose partner's counter moved is stale).
-    own: u32,
     kind: Kind,
     second_kind: Kind,
     axis: u8,
@@ -121,7 +118,6 @@ impl Agenda {
         count: 0,
         second_partner: 0,
         second_count: 0,
-        own: 0,
         kind: Kind::None,
         second_kind: Kind::None,
         axis: 0,
@@ -749,11 +745,11 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     omega: Vec<S::Omega<V>>,
     walls: Vec<SceneWall<V>>,
     /// Internal index of each scene particle (the scene index of an internal particle is
-    /// the label of its place in `cells`).
+    /// the label of its place in the agenda).
     rank: Vec<u32>,
-    /// How often each particle's collision counter [`Agenda::own`] wrapped around: its
+    /// How often each particle's collision counter [`State::own`] wrapped around: its
     /// collisions are `collisions_high << 32 | own`. Written once per 2³² collisions, so a
-    /// collision touches no line for its count beyond the agenda it writes anyway.
+    /// collision touches no line for its count beyond the state it writes anyway.
     collisions_high: Vec<u32>,
     agenda: Vec<Agenda>,
     queue: Q,
@@ -797,7 +793,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     #[must_use]
     pub fn collisions_of(&self, i: usize) -> u64 {
         let k = self.rank[i] as usize;
-        u64::from(self.collisions_high[k]) << 32 | u64::from(self.agenda[k].own)
+        u64::from(self.collisions_high[k]) << 32 | u64::from(self.state[k].own)
     }
 
     /// Translational kinetic energy now (kept up to date at every collision).
@@ -1036,7 +1032,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let now = self.time;
         let me = self.state[i];
         let resting_any = !self.resting.is_empty();
-        let count_i = self.agenda[i].own;
+        let count_i = me.own;
         // Equal radii (the common case): no load of radii at all.
         let a_i = if self.uniform_radius.is_some() {
             0.0
@@ -1085,11 +1081,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             best.offer(Slot {
                 time: t,
                 partner: j as u32,
-                count: agenda[j].own,
+                count: state[j].own,
                 kind: Kind::Pair,
             });
-            // `event` is the partner's second time: below it the pair time is news.
-            if t < state[j].event {
+            // `event` bounds the partner's second time: below it the pair time may be news.
+            if t < f64::from(state[j].event) {
                 let mut theirs = agenda[j].best();
                 let first = theirs.first.time;
                 theirs.offer(Slot {
@@ -1099,7 +1095,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                     kind: Kind::Pair,
                 });
                 agenda[j].set_best(theirs);
-                state[j].event = theirs.second.time;
+                state[j].event = bound_above(theirs.second.time);
                 if t < first {
                     queue.set(j, t.min(agenda[j].cross_time));
                 }
@@ -1112,7 +1108,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     #[inline]
     fn set_best(&mut self, i: usize, best: Best) {
         self.agenda[i].set_best(best);
-        self.state[i].event = best.second.time;
+        self.state[i].event = bound_above(best.second.time);
         self.queue
             .set(i, best.first.time.min(self.agenda[i].cross_time));
     }
@@ -1172,7 +1168,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             }
             Kind::Pair => {
                 let j = slot.partner as usize;
-                if self.agenda[j].own == slot.count {
+                if self.state[j].own == slot.count {
                     self.pair_collision(i, j)?;
                     EventKind::Collision { i, j }
                 } else {

@@ -4,18 +4,32 @@ use granular_core::Vector;
 use granular_scene::wall::first_downward_root;
 
 /// A particle's state at its own time `t` (delayed states: it is advanced only when it
-/// takes part in an event), and the time of its second predicted event. Aligned to a cache
-/// line: a neighbour scan reads exactly one line per neighbour in 3D, and finds there all
-/// it needs to decide whether a pair time is news to the neighbour.
+/// takes part in an event), a bound on the time of its second predicted event and its
+/// collision counter. Aligned to a cache line: a neighbour scan reads exactly one line per
+/// neighbour in 3D, and finds there all it needs to date a pair prediction and to decide
+/// whether the pair time may be news to the neighbour — the neighbour's agenda is read only
+/// then.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 pub(crate) struct State<V> {
     pub pos: V,
     pub vel: V,
     pub t: f64,
-    /// Time of the particle's second predicted event (a copy of its agenda's): a pair time
-    /// below it is news to the particle.
-    pub event: f64,
+    /// The time of the particle's second predicted event rounded up to f32 (its agenda
+    /// holds it exactly): a pair time not below it is no news to the particle. Single
+    /// precision is only a coarser filter, never a wrong one.
+    pub event: f32,
+    /// The low 32 bits of the particle's collision count, which date predictions (a
+    /// prediction whose partner's counter moved is stale).
+    pub own: u32,
+}
+
+/// The smallest f32 no less than `t` (+∞ beyond the f32 range): a bound for
+/// [`State::event`].
+#[inline]
+pub(crate) fn bound_above(t: f64) -> f32 {
+    let f = t as f32;
+    if f64::from(f) < t { f.next_up() } else { f }
 }
 
 impl<V: Vector> State<V> {
@@ -25,7 +39,8 @@ impl<V: Vector> State<V> {
             pos,
             vel,
             t,
-            event: f64::INFINITY,
+            event: f32::INFINITY,
+            own: 0,
         }
     }
 
@@ -170,6 +185,30 @@ mod tests {
         assert!(pair_time(DVec2::new(3.0, 2.5), DVec2::new(-1.0, 0.0), 2.0).is_infinite());
         assert!(pair_time(DVec2::new(3.0, 0.0), DVec2::new(1.0, 0.0), 2.0).is_infinite());
         assert!(pair_time(DVec2::new(1.999, 0.0), DVec2::new(-1.0, 0.0), 2.0) == 0.0);
+    }
+
+    /// The f32 bound on a particle's second event time: never below the time (a filter
+    /// that only admits more pairs), and the tightest such f32.
+    #[test]
+    fn second_event_bound_is_the_next_f32_up() {
+        for t in [
+            0.0,
+            1.0 / 3.0,
+            2.0 / 3.0,
+            1.0,
+            1e10 + 0.1,
+            12_345.678_9,
+            1e-40,
+            3.4e38,
+            3.5e38,
+            f64::MAX,
+        ] {
+            let b = bound_above(t);
+            assert!(f64::from(b) >= t, "{t}: {b}");
+            assert!(f64::from(b.next_down()) < t, "{t}: {b} is not the tightest");
+        }
+        assert_eq!(bound_above(f64::INFINITY), f32::INFINITY);
+        assert_eq!(bound_above(1.5), 1.5);
     }
 
     #[test]

@@ -80,8 +80,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// One more collision of particle `i`: its predictions dated before are stale.
     #[inline]
     fn count_collision(&mut self, i: usize) {
-        let own = self.agenda[i].own.wrapping_add(1);
-        self.agenda[i].own = own;
+        let own = self.state[i].own.wrapping_add(1);
+        self.state[i].own = own;
         if own == 0 {
             self.collisions_high[i] += 1;
         }
@@ -306,7 +306,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 Impact::At(t) => best.offer(Slot {
                     time: t,
                     partner: j as u32,
-                    count: self.agenda[j].own,
+                    count: self.state[j].own,
                     kind: Kind::Pair,
                 }),
                 Impact::NoneBefore(t) => best.offer(Slot {
@@ -354,7 +354,7 @@ mod tests {
             .build()
             .unwrap();
         let k = engine.rank[1] as usize;
-        engine.agenda[k].own = u32::MAX - 1;
+        engine.state[k].own = u32::MAX - 1;
         engine.count_collision(k);
         assert_eq!(engine.collisions_of(1), u64::from(u32::MAX));
         engine.count_collision(k);
