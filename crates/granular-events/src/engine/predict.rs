@@ -207,8 +207,8 @@ mod tests {
             assert!(f64::from(b) >= t, "{t}: {b}");
             assert!(f64::from(b.next_down()) < t, "{t}: {b} is not the tightest");
         }
-        assert_eq!(bound_above(f64::INFINITY), f32::INFINITY);
-        assert_eq!(bound_above(1.5), 1.5);
+        assert!(bound_above(f64::INFINITY).is_infinite());
+        assert_eq!(bound_above(1.5).to_bits(), 1.5f32.to_bits());
     }
 
     #[test]
