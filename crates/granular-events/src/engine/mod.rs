@@ -35,12 +35,12 @@ use granular_scene::wall::{Flight, Impact, Motion, WallKind};
 use granular_scene::{BackwardsInTime, Engine, ParryVector, Scene, SceneWall, Wall};
 
 use crate::calendar::{EventCalendar, TournamentTree};
-use crate::cells::{CellList, Near};
+use crate::cells::{CellList, Near, Place};
 use crate::collapse::{CollapseDetector, CollapsePolicy, Track};
 use crate::error::EventsError;
 use crate::stats::Stats;
 
-pub(crate) use predict::{Images, Quadratic, State, exit_time};
+pub(crate) use predict::{Images, Quadratic, State, bound_above, exit_time};
 
 /// Largest overlap of two particles accepted at the start, relative to their contact
 /// distance a_i + a_j (and the largest penetration of a wall, relative to the radius).
@@ -84,9 +84,10 @@ struct Crossing {
 }
 
 /// A particle's pending predictions, its two earliest events ([`Best`]) and its
-/// [`Crossing`], and its own collision counter, packed into one record of a cache line: an
-/// event reads all of it (separate arrays of the predictions cost ≈ 1.4 lines; the counter
-/// in an array of its own one more miss per partner).
+/// [`Crossing`], and its place in the cell list, packed into one record of a cache line:
+/// an event reads all of it (separate arrays of the predictions cost ≈ 1.4 lines, the
+/// place in an array of its own one more per event). The collision counter that dates
+/// predictions is in the [`State`], which a neighbour scan reads anyway.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 struct Agenda {
@@ -97,14 +98,16 @@ struct Agenda {
     count: u32,
     second_partner: u32,
     second_count: u32,
-    /// The low 32 bits of the particle's collision count, which date predictions (a
-    /// prediction whose partner's counter moved is stale).
-    own: u32,
     kind: Kind,
     second_kind: Kind,
     axis: u8,
     dir: i8,
+    /// Cell coordinates and the scene's index of the particle.
+    place: Place,
 }
+
+// One cache line exactly: the place fills the 16 bytes the predictions leave.
+const _: () = assert!(core::mem::size_of::<Agenda>() == 64);
 
 impl Agenda {
     const NONE: Self = Self {
@@ -115,11 +118,14 @@ impl Agenda {
         count: 0,
         second_partner: 0,
         second_count: 0,
-        own: 0,
         kind: Kind::None,
         second_kind: Kind::None,
         axis: 0,
         dir: 0,
+        place: Place {
+            cell: [0; 3],
+            label: 0,
+        },
     };
 
     #[inline]
@@ -502,19 +508,19 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             }
         }
         let mut cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
-        cells.fill(p.positions());
+        let places = cells.fill(p.positions());
         let images = Images {
             periodic,
             any: periodic.iter().any(|&x| x),
             length,
             half: length * 0.5,
         };
-        check_start(&scene, &cells, &images)?;
+        check_start(&scene, &cells, &places, &images)?;
         // Internally the particles are numbered cell by cell (unless told otherwise), so the
         // neighbours an event scans lie in a few runs of memory rather than all over it.
         let mut order: Vec<u32> = (0..n as u32).collect();
         if self.spatial_order {
-            order.sort_by_key(|&i| cells.index(cells.places[i as usize].cell));
+            order.sort_by_key(|&i| cells.index(places[i as usize].cell));
         }
         let mut rank = vec![0u32; n];
         for (k, &i) in order.iter().enumerate() {
@@ -532,10 +538,18 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             .collect();
         let positions: Vec<V> = state.iter().map(|s| s.pos).collect();
         cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
-        cells.fill(&positions);
-        for (place, &user) in cells.places.iter_mut().zip(&order) {
-            place.label = user;
-        }
+        let agenda = cells
+            .fill(&positions)
+            .into_iter()
+            .zip(&order)
+            .map(|(place, &user)| Agenda {
+                place: Place {
+                    label: user,
+                    ..place
+                },
+                ..Agenda::NONE
+            })
+            .collect();
         let gravity = scene.gravity().unwrap_or(V::ZERO);
         let lookahead = self.lookahead.map_or_else(
             || default_lookahead(&scene, d_max),
@@ -556,6 +570,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
                 .filter(|&a| column.iter().all(|&b| b.to_bits() == a.to_bits()))
         };
         let uniform_body = same(&inv_mass).zip(same(&radius));
+        // Without dissipation there is no inelastic collapse: the detector's per-particle
+        // history (a cache line read and written for both partners of every collision) is
+        // not kept. The wall law only matters when there are walls.
+        let conserves_energy = CollisionLaw::<V, S>::conserves_energy(&self.law)
+            && (scene.walls().is_empty() || CollisionLaw::<V, S>::conserves_energy(&self.wall_law));
         let mut engine = EventDriven {
             uniform_body,
             uniform_radius: same(&radius).map(|a| 2.0 * a),
@@ -573,8 +592,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             wall_law: self.wall_law,
             time: 0.0,
             state,
-            collisions_of: vec![0; n],
-            agenda: vec![Agenda::NONE; n],
+            collisions_high: vec![0; n],
+            agenda,
             queue: Q::with_particles(n),
             cells,
             images,
@@ -582,7 +601,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             has_gravity: gravity.length_squared() > 0.0,
             lookahead,
             detector: self.detector,
-            tracks: vec![Track::new(); n],
+            tracks: if conserves_energy {
+                Vec::new()
+            } else {
+                vec![Track::new(); n]
+            },
+            last_collision: f64::NEG_INFINITY,
             policy,
             tc,
             elastic_below,
@@ -656,13 +680,14 @@ fn default_lookahead<V: ParryVector, S: Spin>(
 fn check_start<V: ParryVector, S: Spin>(
     scene: &Scene<V, S>,
     cells: &CellList<V>,
+    places: &[Place],
     images: &Images<V>,
 ) -> Result<(), EventsError> {
     let p = scene.particles();
     let (pos, radii) = (p.positions(), p.radii());
     let mut worst: Option<(usize, usize, f64, f64)> = None;
     for i in 0..p.len() {
-        cells.for_each_neighbour(i, |j| {
+        cells.for_each_neighbour(i, &places[i], |j| {
             if j > i {
                 let sigma = radii[i] + radii[j];
                 let d = images.nearest(pos[i] - pos[j]).length();
@@ -720,10 +745,12 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     omega: Vec<S::Omega<V>>,
     walls: Vec<SceneWall<V>>,
     /// Internal index of each scene particle (the scene index of an internal particle is
-    /// the label of its place in `cells`).
+    /// the label of its place in the agenda).
     rank: Vec<u32>,
-    /// Collisions of each particle (its low 32 bits also in [`Agenda::own`]).
-    collisions_of: Vec<u64>,
+    /// How often each particle's collision counter [`State::own`] wrapped around: its
+    /// collisions are `collisions_high << 32 | own`. Written once per 2³² collisions, so a
+    /// collision touches no line for its count beyond the state it writes anyway.
+    collisions_high: Vec<u32>,
     agenda: Vec<Agenda>,
     queue: Q,
     cells: CellList<V>,
@@ -732,7 +759,11 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     has_gravity: bool,
     lookahead: f64,
     detector: CollapseDetector,
+    /// The detector's history of each particle; empty when the laws conserve energy (no
+    /// dissipation, no inelastic collapse: only the stall guard runs, which needs none).
     tracks: Vec<Track>,
+    /// Time of the last collision, for the stall guard of energy-conserving laws.
+    last_collision: f64,
     policy: CollapsePolicy,
     tc: Option<f64>,
     elastic_below: Option<f64>,
@@ -761,7 +792,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// Particle–particle and particle–wall collisions of particle `i` so far.
     #[must_use]
     pub fn collisions_of(&self, i: usize) -> u64 {
-        self.collisions_of[self.rank[i] as usize]
+        let k = self.rank[i] as usize;
+        u64::from(self.collisions_high[k]) << 32 | u64::from(self.state[k].own)
     }
 
     /// Translational kinetic energy now (kept up to date at every collision).
@@ -837,7 +869,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// The scene's index of internal particle `i`.
     #[inline]
     fn user(&self, i: usize) -> usize {
-        self.cells.places[i].label as usize
+        self.agenda[i].place.label as usize
     }
 
     /// Radius of particle `i` (no load when all radii are equal).
@@ -878,7 +910,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             dir: 0,
         };
         for axis in 0..V::DIM {
-            let (lo, hi) = self.cells.faces(i, axis);
+            let (lo, hi) = self.cells.faces(&self.agenda[i].place, axis);
             let (s, dir) = exit_time(
                 me.pos.get(axis),
                 me.vel.get(axis),
@@ -909,12 +941,17 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         };
         let resting_any = !self.resting.is_empty();
         let only = match layer {
-            Some((axis, dir)) => self.cells.new_layer(i, axis, dir).map(|l| Some((axis, l))),
+            Some((axis, dir)) => self
+                .cells
+                .new_layer(&self.agenda[i].place, axis, dir)
+                .map(|l| Some((axis, l))),
             None => Some(None),
         };
         // None: stepped to the edge of a non-periodic axis, no new cells.
         if let Some(only) = only {
-            let wraps = self.cells.gather(i, only, &mut self.near);
+            let wraps = self
+                .cells
+                .gather(self.agenda[i].place.cell, only, &mut self.near);
             let uniform = self.uniform_radius.is_some();
             best = match (self.has_gravity, wraps, uniform) {
                 (false, false, true) => self.scan_pairs::<false, false, true>(i, false, best),
@@ -997,7 +1034,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let now = self.time;
         let me = self.state[i];
         let resting_any = !self.resting.is_empty();
-        let count_i = self.agenda[i].own;
+        let count_i = me.own;
         // Equal radii (the common case): one contact distance, no load of radii at all.
         let (a_i, sigma) = match self.uniform_radius {
             Some(sigma) if UNIFORM => (0.0, sigma),
@@ -1057,11 +1094,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             best.offer(Slot {
                 time: t,
                 partner: j as u32,
-                count: agenda[j].own,
+                count: state[j].own,
                 kind: Kind::Pair,
             });
-            // `event` is the partner's second time: below it the pair time is news.
-            if t < state[j].event {
+            // `event` bounds the partner's second time: below it the pair time may be news.
+            if t < f64::from(state[j].event) {
                 let mut theirs = agenda[j].best();
                 let first = theirs.first.time;
                 theirs.offer(Slot {
@@ -1071,7 +1108,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                     kind: Kind::Pair,
                 });
                 agenda[j].set_best(theirs);
-                state[j].event = theirs.second.time;
+                state[j].event = bound_above(theirs.second.time);
                 if t < first {
                     queue.set(j, t.min(agenda[j].cross_time));
                 }
@@ -1084,7 +1121,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     #[inline]
     fn set_best(&mut self, i: usize, best: Best) {
         self.agenda[i].set_best(best);
-        self.state[i].event = best.second.time;
+        self.state[i].event = bound_above(best.second.time);
         self.queue
             .set(i, best.first.time.min(self.agenda[i].cross_time));
     }
@@ -1098,8 +1135,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let bounds = *self.scene.boundaries();
         let p = self.scene.particles_mut();
         let (pos, vel) = p.kinematics_mut();
-        for (s, place) in self.state.iter().zip(&self.cells.places) {
-            let i = place.label;
+        for (s, a) in self.state.iter().zip(&self.agenda) {
+            let i = a.place.label;
             let (x, v) = (&mut pos[i as usize], &mut vel[i as usize]);
             *x = s.pos;
             *v = s.vel;
@@ -1108,8 +1145,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
         if S::ROTATES {
             let omegas = p.omegas_mut();
-            for (w, place) in self.omega.iter().zip(&self.cells.places) {
-                omegas[place.label as usize] = *w;
+            for (w, a) in self.omega.iter().zip(&self.agenda) {
+                omegas[a.place.label as usize] = *w;
             }
         }
     }
@@ -1122,7 +1159,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             self.run.crossings += 1;
             self.bring(i);
             let (axis, dir) = (usize::from(crossing.axis), i32::from(crossing.dir));
-            let shift = self.cells.step(i, axis, dir);
+            let shift = self.cells.step(i, &mut self.agenda[i].place, axis, dir);
             if shift != 0.0 {
                 let s = &mut self.state[i];
                 s.pos.set(axis, s.pos.get(axis) + shift);
@@ -1144,7 +1181,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             }
             Kind::Pair => {
                 let j = slot.partner as usize;
-                if self.agenda[j].own == slot.count {
+                if self.state[j].own == slot.count {
                     self.pair_collision(i, j)?;
                     EventKind::Collision { i, j }
                 } else {
