@@ -1061,6 +1061,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         // Slices in locals: the stores into `touching` cannot move them, so they stay in
         // registers instead of being reloaded from `self` at every neighbour.
         let (states, out): (&[State<V>], &mut [(u32, Quadratic)]) = (state, touching);
+        // Touch every neighbour's state first: a short loop of independent loads puts all
+        // their cache misses in flight at once, where the long loop below would have only
+        // the few of its iterations that fit in the reorder window.
+        let mut touched = 0.0;
+        for &j in near {
+            touched += states[j as usize].t;
+        }
+        core::hint::black_box(touched);
         let mut k = 0;
         for &j in near {
             let (pj, vj) = states[j as usize].at(now, g, GRAVITY);
