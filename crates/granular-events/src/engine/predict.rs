@@ -4,18 +4,32 @@ use granular_core::Vector;
 use granular_scene::wall::first_downward_root;
 
 /// A particle's state at its own time `t` (delayed states: it is advanced only when it
-/// takes part in an event), and the time of its second predicted event. Aligned to a cache
-/// line: a neighbour scan reads exactly one line per neighbour in 3D, and finds there all
-/// it needs to decide whether a pair time is news to the neighbour.
+/// takes part in an event), a bound on the time of its second predicted event and its
+/// collision counter. Aligned to a cache line: a neighbour scan reads exactly one line per
+/// neighbour in 3D, and finds there all it needs to date a pair prediction and to decide
+/// whether the pair time may be news to the neighbour — the neighbour's agenda is read only
+/// then.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
 pub(crate) struct State<V> {
     pub pos: V,
     pub vel: V,
     pub t: f64,
-    /// Time of the particle's second predicted event (a copy of its agenda's): a pair time
-    /// below it is news to the particle.
-    pub event: f64,
+    /// The time of the particle's second predicted event rounded up to f32 (its agenda
+    /// holds it exactly): a pair time not below it is no news to the particle. Single
+    /// precision is only a coarser filter, never a wrong one.
+    pub event: f32,
+    /// The low 32 bits of the particle's collision count, which date predictions (a
+    /// prediction whose partner's counter moved is stale).
+    pub own: u32,
+}
+
+/// The smallest f32 no less than `t` (+∞ beyond the f32 range): a bound for
+/// [`State::event`].
+#[inline]
+pub(crate) fn bound_above(t: f64) -> f32 {
+    let f = t as f32;
+    if f64::from(f) < t { f.next_up() } else { f }
 }
 
 impl<V: Vector> State<V> {
@@ -25,7 +39,8 @@ impl<V: Vector> State<V> {
             pos,
             vel,
             t,
-            event: f64::INFINITY,
+            event: f32::INFINITY,
+            own: 0,
         }
     }
 
@@ -55,19 +70,42 @@ pub(crate) struct Images<V> {
 }
 
 impl<V: Vector> Images<V> {
+    /// The minimum image of the separation `d`.
     #[inline]
-    pub fn nearest(&self, mut d: V) -> V {
+    pub fn nearest(&self, d: V) -> V {
         if self.any {
-            for a in 0..V::DIM {
-                if self.periodic[a] {
-                    let x = d.get(a);
-                    if x > self.half.get(a) {
-                        d.set(a, x - self.length.get(a));
-                    } else if x < -self.half.get(a) {
-                        d.set(a, x + self.length.get(a));
-                    }
-                }
+            self.nearest_within(self.bounds(), d)
+        } else {
+            d
+        }
+    }
+
+    /// Half box lengths along the periodic axes, ∞ along the others: the bounds
+    /// [`Self::nearest_within`] compares with, computed once per neighbour scan.
+    pub fn bounds(&self) -> V {
+        V::from_fn(|a| {
+            if self.any && self.periodic[a] {
+                self.half.get(a)
+            } else {
+                f64::INFINITY
             }
+        })
+    }
+
+    /// The minimum image of `d` with the axis flags folded into `bounds` (from
+    /// [`Self::bounds`]), so a scan tests no flag per pair: x − L where x > L/2, x + L
+    /// (as x − (−L), the same rounding) where x < −L/2, else x (as x − 0, exact); one
+    /// comparison per axis, a select rather than a branch on the separation.
+    #[inline]
+    pub fn nearest_within(&self, bounds: V, mut d: V) -> V {
+        for a in 0..V::DIM {
+            let (x, half) = (d.get(a), bounds.get(a));
+            let shift = if x.abs() > half {
+                self.length.get(a).copysign(x)
+            } else {
+                0.0
+            };
+            d.set(a, x - shift);
         }
         d
     }
@@ -170,6 +208,99 @@ mod tests {
         assert!(pair_time(DVec2::new(3.0, 2.5), DVec2::new(-1.0, 0.0), 2.0).is_infinite());
         assert!(pair_time(DVec2::new(3.0, 0.0), DVec2::new(1.0, 0.0), 2.0).is_infinite());
         assert!(pair_time(DVec2::new(1.999, 0.0), DVec2::new(-1.0, 0.0), 2.0) == 0.0);
+    }
+
+    /// The f32 bound on a particle's second event time: never below the time (a filter
+    /// that only admits more pairs), and the tightest such f32.
+    #[test]
+    fn second_event_bound_is_the_next_f32_up() {
+        for t in [
+            0.0,
+            1.0 / 3.0,
+            2.0 / 3.0,
+            1.0,
+            1e10 + 0.1,
+            12_345.678_9,
+            1e-40,
+            3.4e38,
+            3.5e38,
+            f64::MAX,
+        ] {
+            let b = bound_above(t);
+            assert!(f64::from(b) >= t, "{t}: {b}");
+            assert!(f64::from(b.next_down()) < t, "{t}: {b} is not the tightest");
+        }
+        assert!(bound_above(f64::INFINITY).is_infinite());
+        assert_eq!(bound_above(1.5).to_bits(), 1.5f32.to_bits());
+    }
+
+    #[test]
+    fn minimum_image_shifts_by_one_length_exactly() {
+        use glam::DVec3;
+        // Periodic along x (L = 10) and z (L = 7.3), not along y.
+        let length = DVec3::new(10.0, 4.0, 7.3);
+        let images = Images {
+            periodic: [true, false, true],
+            any: true,
+            length,
+            half: length * 0.5,
+        };
+        let bounds = images.bounds();
+        // The rule written out: x − L above L/2, x + L below −L/2, else x (bit for bit);
+        // values at and next to ±L/2, signed zeros, a non-periodic axis left alone.
+        let reference = |x: f64, a: usize| -> f64 {
+            let (l, h) = (length.get(a), 0.5 * length.get(a));
+            if a == 1 {
+                x
+            } else if x > h {
+                x - l
+            } else if x < -h {
+                x + l
+            } else {
+                x
+            }
+        };
+        let probes = [
+            0.0,
+            -0.0,
+            1.0,
+            -1.0,
+            3.65,
+            -3.65,
+            5.0,
+            -5.0,
+            5.0f64.next_up(),
+            (-5.0f64).next_down(),
+            3.65f64.next_up(),
+            9.999,
+            -9.999,
+            0.1 + 0.2,
+        ];
+        for &x in &probes {
+            for &y in &probes {
+                let d = DVec3::new(x, y, x);
+                let e = DVec3::new(reference(x, 0), reference(y, 1), reference(x, 2));
+                let got = images.nearest(d);
+                assert_eq!(
+                    got.to_array().map(f64::to_bits),
+                    e.to_array().map(f64::to_bits)
+                );
+                let within = images.nearest_within(bounds, d);
+                assert_eq!(
+                    within.to_array().map(f64::to_bits),
+                    e.to_array().map(f64::to_bits)
+                );
+            }
+        }
+        // Without periodic axes nothing moves.
+        let none = Images {
+            periodic: [false; 3],
+            any: false,
+            ..images
+        };
+        let d = DVec3::new(9.0, -9.0, 6.0);
+        assert_eq!(none.nearest(d), d);
+        assert_eq!(none.nearest_within(none.bounds(), d), d);
     }
 
     #[test]

@@ -69,7 +69,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         permute(&mut self.inv_mass, &order);
         permute(&mut self.inv_inertia, &order);
         permute(&mut self.omega, &order);
-        permute(&mut self.collisions_of, &order);
+        permute(&mut self.collisions_high, &order);
         permute(&mut self.agenda, &order);
         permute(&mut self.tracks, &order);
         permute(&mut self.resting, &order);
@@ -84,7 +84,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         for r in &mut self.rank {
             *r = new_index[*r as usize];
         }
-        self.cells.renumber(&order, &new_index);
+        self.cells.renumber(&new_index);
         self.queue = Q::with_particles(order.len());
         for (i, &t) in times.iter().enumerate() {
             if t < f64::INFINITY {
