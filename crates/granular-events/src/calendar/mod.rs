@@ -38,6 +38,14 @@ pub trait EventCalendar: core::fmt::Debug + Send {
     #[must_use]
     fn earliest(&mut self) -> Option<(usize, f64)>;
 
+    /// A particle likely to hold the event after the earliest one, or `None`: a hint for
+    /// loading its records ahead of time, never needed for correctness (any answer is
+    /// correct). The default gives none.
+    #[must_use]
+    fn likely_next(&self) -> Option<usize> {
+        None
+    }
+
     /// The time currently set for `particle`.
     #[must_use]
     fn time_of(&self, particle: usize) -> f64;
@@ -176,6 +184,31 @@ mod tests {
         tree.set(9, -0.0);
         let (p, t) = tree.earliest().expect("non-empty");
         assert!((p == 9 || p == 65) && t == 0.0);
+    }
+
+    /// The hint for the next event: in a tree of one block it is exactly the second
+    /// earliest; in a deeper tree, the earliest outside the winner's eighth; none without a
+    /// second finite time.
+    #[test]
+    fn likely_next_is_the_runner_up_outside_the_winners_eighth() {
+        let mut small = TournamentTree::with_particles(8);
+        for (p, t) in [3.0, 0.5, 7.0, 0.25, 9.0, 0.75, 2.0, 8.0]
+            .into_iter()
+            .enumerate()
+        {
+            small.set(p, t);
+        }
+        assert_eq!(small.earliest().map(|e| e.0), Some(3));
+        assert_eq!(small.likely_next(), Some(1));
+        // 1000 particles: the root's eight children hold 512 each.
+        let mut tree = TournamentTree::with_particles(1000);
+        tree.set(0, 1.0);
+        assert_eq!(tree.likely_next(), None);
+        tree.set(999, 3.0);
+        tree.set(600, 2.0);
+        tree.set(5, 1.5); // in the winner's eighth: not seen by the hint
+        assert_eq!(tree.likely_next(), Some(600));
+        assert_eq!(LazyHeap::with_particles(4).likely_next(), None);
     }
 
     #[test]

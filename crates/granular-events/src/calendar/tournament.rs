@@ -128,6 +128,26 @@ impl EventCalendar for TournamentTree {
         })
     }
 
+    /// The winner of the root block's second-earliest slot: the earliest event outside the
+    /// eighth of the particles that holds the earliest one, so the next event unless that
+    /// eighth holds it too or the earliest event's processing predicts an earlier one.
+    #[inline]
+    fn likely_next(&self) -> Option<usize> {
+        let root = self.offsets[self.offsets.len() - 1];
+        let block = &self.blocks[root];
+        let (_, first) = block.earliest();
+        let mut second = Block(block.0);
+        second.0[first] = f64::INFINITY;
+        let (time, slot) = second.earliest();
+        if time == f64::INFINITY {
+            return None;
+        }
+        Some(match self.offsets.get(1) {
+            Some(&inner) => self.winners[root - inner][slot] as usize,
+            None => slot,
+        })
+    }
+
     /// # Panics
     /// If `particle` is not below [`len`](EventCalendar::len).
     #[inline]

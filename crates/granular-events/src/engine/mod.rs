@@ -1160,6 +1160,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     }
 
     fn process(&mut self, i: usize) -> Result<EventKind, EventsError> {
+        if let Some(next) = self.queue.likely_next() {
+            // Start loading the records of the next event now: their misses then overlap
+            // with this event's work instead of opening the next one.
+            core::hint::black_box(self.agenda[next].time + self.state[next].t);
+        }
         let slot = self.agenda[i].slot();
         self.run.events += 1;
         let crossing = self.agenda[i].crossing();
