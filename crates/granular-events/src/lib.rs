@@ -14,7 +14,9 @@
 //!   [`LazyHeap`].
 //! - [`CollapseDetector`] and [`CollapsePolicy`]: inelastic collapse is an error
 //!   ([`EventsError::InelasticCollapse`]) unless a remedy is chosen: the TC model, a
-//!   velocity threshold, velocity-dependent restitution (a law), resting contact.
+//!   velocity threshold, velocity-dependent restitution (a law), resting contact. Laws
+//!   that conserve energy cannot collapse: for them only the guard against a stalled
+//!   clock runs, with no per-particle history.
 //! - [`Stats`]: collisions, events, collision virial (pressure), dissipation, mean free
 //!   time, speed.
 //! - [`gas::periodic_gas`] and [`gas::lattice_gas`]: the hard-sphere gas in a periodic box,
