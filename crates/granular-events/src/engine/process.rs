@@ -344,7 +344,7 @@ mod tests {
 
     use crate::EventDriven;
 
-    /// The collision count lives in 32 bits in the agenda and carries into a column written
+    /// The collision count lives in 32 bits in the state and carries into a column written
     /// once per 2³² collisions: counting past 2³² − 1 gives 2³², not 0.
     #[test]
     fn collision_counts_carry_past_32_bits() {
