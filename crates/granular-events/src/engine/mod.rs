@@ -509,12 +509,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         }
         let mut cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
         let places = cells.fill(p.positions());
-        let images = Images {
-            periodic,
-            any: periodic.iter().any(|&x| x),
-            length,
-            half: length * 0.5,
-        };
+        let images = Images::new(periodic, length);
         check_start(&scene, &cells, &places, &images)?;
         // Internally the particles are numbered cell by cell (unless told otherwise), so the
         // neighbours an event scans lie in a few runs of memory rather than all over it.
@@ -1052,7 +1047,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             ..
         } = self;
         let (g, images) = (*gravity, *images);
-        let bounds = images.bounds();
         let (inline, spill, touching) = near.parts();
         let near = if spilled { spill } else { inline };
         if touching.len() <= near.len() {
@@ -1078,7 +1072,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 a_i + radius[j as usize]
             };
             let dr = if WRAP {
-                images.nearest_within(bounds, me.pos - pj)
+                images.wrap(me.pos - pj)
             } else {
                 me.pos - pj
             };

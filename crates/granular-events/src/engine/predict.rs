@@ -63,44 +63,45 @@ impl<V: Vector> State<V> {
 /// one shift by a box length suffices.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Images<V> {
-    pub periodic: [bool; 3],
+    /// Whether any axis is periodic.
     pub any: bool,
     pub length: V,
-    pub half: V,
+    /// Half the box length along the periodic axes, ∞ along the others: the axis flags
+    /// folded into the bound a separation is compared with, so no pair tests a flag.
+    bounds: V,
 }
 
 impl<V: Vector> Images<V> {
-    /// The minimum image of the separation `d`.
-    #[inline]
-    pub fn nearest(&self, d: V) -> V {
-        if self.any {
-            self.nearest_within(self.bounds(), d)
-        } else {
-            d
+    /// Images through a box of `length` along the `periodic` axes.
+    pub fn new(periodic: [bool; 3], length: V) -> Self {
+        Self {
+            any: periodic[..V::DIM].iter().any(|&p| p),
+            length,
+            bounds: V::from_fn(|a| {
+                if periodic[a] {
+                    0.5 * length.get(a)
+                } else {
+                    f64::INFINITY
+                }
+            }),
         }
     }
 
-    /// Half box lengths along the periodic axes, ∞ along the others: the bounds
-    /// [`Self::nearest_within`] compares with, computed once per neighbour scan.
-    pub fn bounds(&self) -> V {
-        V::from_fn(|a| {
-            if self.any && self.periodic[a] {
-                self.half.get(a)
-            } else {
-                f64::INFINITY
-            }
-        })
+    /// The minimum image of the separation `d`.
+    #[inline]
+    pub fn nearest(&self, d: V) -> V {
+        if self.any { self.wrap(d) } else { d }
     }
 
-    /// The minimum image of `d` with the axis flags folded into `bounds` (from
-    /// [`Self::bounds`]), so a scan tests no flag per pair: x − L where x > L/2, x + L
-    /// (as x − (−L), the same rounding) where x < −L/2, else x (as x − 0, exact); one
-    /// comparison per axis, a select rather than a branch on the separation.
+    /// The minimum image of `d` without the test for periodic axes (for scans that know
+    /// they crossed a periodic edge): x − L where x > L/2, x + L (as x − (−L), the same
+    /// rounding) where x < −L/2, else x (as x − 0, exact); one comparison per axis, a
+    /// select rather than a branch on the separation.
     #[inline]
-    pub fn nearest_within(&self, bounds: V, mut d: V) -> V {
+    pub fn wrap(&self, mut d: V) -> V {
         for a in 0..V::DIM {
-            let (x, half) = (d.get(a), bounds.get(a));
-            let shift = if x.abs() > half {
+            let x = d.get(a);
+            let shift = if x.abs() > self.bounds.get(a) {
                 self.length.get(a).copysign(x)
             } else {
                 0.0
@@ -239,13 +240,7 @@ mod tests {
         use glam::DVec3;
         // Periodic along x (L = 10) and z (L = 7.3), not along y.
         let length = DVec3::new(10.0, 4.0, 7.3);
-        let images = Images {
-            periodic: [true, false, true],
-            any: true,
-            length,
-            half: length * 0.5,
-        };
-        let bounds = images.bounds();
+        let images = Images::new([true, false, true], length);
         // The rule written out: x − L above L/2, x + L below −L/2, else x (bit for bit);
         // values at and next to ±L/2, signed zeros, a non-periodic axis left alone.
         let reference = |x: f64, a: usize| -> f64 {
@@ -285,7 +280,7 @@ mod tests {
                     got.to_array().map(f64::to_bits),
                     e.to_array().map(f64::to_bits)
                 );
-                let within = images.nearest_within(bounds, d);
+                let within = images.wrap(d);
                 assert_eq!(
                     within.to_array().map(f64::to_bits),
                     e.to_array().map(f64::to_bits)
@@ -293,14 +288,10 @@ mod tests {
             }
         }
         // Without periodic axes nothing moves.
-        let none = Images {
-            periodic: [false; 3],
-            any: false,
-            ..images
-        };
+        let none = Images::new([false; 3], length);
         let d = DVec3::new(9.0, -9.0, 6.0);
         assert_eq!(none.nearest(d), d);
-        assert_eq!(none.nearest_within(none.bounds(), d), d);
+        assert_eq!(none.wrap(d), d);
     }
 
     #[test]
