@@ -3,7 +3,8 @@
 //! What a granular simulation is made of, independent of the method that advances it:
 //!
 //! - [`Particles`]: struct of arrays; angular columns only for [`Spinning`] scenes;
-//! - [`Material`]s and their pair rule;
+//! - [`Material`]s and their pair rule, and [`PairTable`], the law per material pair that
+//!   every engine builds from them;
 //! - walls ([`wall`]): analytic planes and boxes, any parry shape, prescribed motion, each
 //!   with a contact query and a time-of-impact query;
 //! - [`Boundaries`]: periodic axes and Lees–Edwards shear;
@@ -43,6 +44,7 @@ pub mod generate;
 pub mod io;
 pub mod material;
 pub mod observables;
+pub mod pair_table;
 pub mod particles;
 pub mod scene;
 pub mod wall;
@@ -51,6 +53,7 @@ pub use boundary::{Boundaries, LeesEdwards};
 pub use engine::Engine;
 pub use error::{BackwardsInTime, SceneError};
 pub use material::{Material, PairMaterial};
+pub use pair_table::{PairTable, UnknownPair};
 pub use particles::{Mass, MaterialId, ParticleInit, Particles, ball_volume};
 pub use scene::{Scene, SceneBuilder};
 pub use wall::{ParryVector, SceneWall, Wall, WallContact};

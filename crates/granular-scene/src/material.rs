@@ -110,6 +110,19 @@ impl Material {
             friction_dynamic: (self.friction_dynamic() * other.friction_dynamic()).sqrt(),
         }
     }
+
+    /// The properties of a contact between `self` and a rigid wall (E → ∞): E* = E/(1 − ν²),
+    /// G* = G/(2 − ν), and the material's own restitution and friction.
+    #[must_use]
+    pub fn against_rigid(&self) -> PairMaterial {
+        PairMaterial {
+            effective_young: self.young() / (1.0 - self.poisson() * self.poisson()),
+            effective_shear: self.shear_modulus() / (2.0 - self.poisson()),
+            restitution: self.restitution(),
+            friction_static: self.friction_static(),
+            friction_dynamic: self.friction_dynamic(),
+        }
+    }
 }
 
 /// Properties of a contact between two materials.
@@ -156,6 +169,12 @@ mod tests {
         let p = glass.pair(&glass);
         assert!((p.effective_young - 25e9).abs() < 1e-3);
         assert!((p.restitution - 0.9).abs() < 1e-15);
+        // Mindlin, like materials: G* = G/(2(2 − ν)) = E/(4(1 + ν)(2 − ν)) = 48/(4·1.2·1.8) GPa.
+        assert!((p.effective_shear - 48e9 / 8.64).abs() < 1e-3);
+        // Against a rigid wall: E* = E/(1 − ν²) = 50 GPa, G* = G/(2 − ν) = 20/1.8 GPa.
+        let w = glass.against_rigid();
+        assert!((w.effective_young - 50e9).abs() < 1e-3);
+        assert!((w.effective_shear - 20e9 / 1.8).abs() < 1e-3);
     }
 
     #[test]

@@ -11,7 +11,7 @@
 //!   spheres from the published β = min[β₀, −1 + μ(1+e)(1+1/q)|g_n|/|g_t|]);
 //! - β = −1 is perfect slip; a wall is the limit of a partner whose mass → ∞.
 
-mod common;
+use crate::common;
 
 use common::{
     Dim, FromComponents, angular_momentum_about, contact_point_velocity, kinetic_energy, momentum,

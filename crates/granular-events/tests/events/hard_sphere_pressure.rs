@@ -1,7 +1,7 @@
 //! Elastic hard spheres and disks in periodic boxes: the collision-virial pressure against
 //! the equations of state, and energy conservation.
 
-mod common;
+use crate::common;
 
 use glam::{DVec2, DVec3};
 use granular_collision::PerfectSlip;

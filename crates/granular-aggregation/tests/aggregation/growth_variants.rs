@@ -7,7 +7,7 @@
 //! the periodic boundary). Differences are asserted at 5 combined standard errors of the
 //! ensembles.
 
-mod common;
+use crate::common;
 
 use common::{geometric_counts, gyration_dimension, mean_se};
 use glam::{DVec2, DVec3};

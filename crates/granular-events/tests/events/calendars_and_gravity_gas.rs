@@ -1,7 +1,7 @@
 //! The two calendars give the same trajectories; an inelastic gas settling under gravity in
 //! a box runs with a remedy, never leaves the box and only loses energy.
 
-mod common;
+use crate::common;
 
 use glam::{DVec2, DVec3};
 use granular_collision::PerfectSlip;

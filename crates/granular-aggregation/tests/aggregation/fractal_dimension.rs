@@ -8,7 +8,7 @@
 //! Tolerances as asked by the issue; sizes chosen so that the standard error is at most a
 //! third of the tolerance.
 
-mod common;
+use crate::common;
 
 use common::{geometric_counts, gyration_dimension};
 use glam::{DVec2, DVec3};

@@ -1,7 +1,7 @@
 //! Homogeneous cooling of a dilute inelastic gas: Haff's law T(t) = T₀/(1 + t/t₀)² with
 //! 1/t₀ = (1 − e²) ω_E(T₀)/(2d) and the Enskog collision frequency (REFERENCES §2).
 
-mod common;
+use crate::common;
 
 use glam::{DVec2, DVec3};
 use granular_collision::PerfectSlip;

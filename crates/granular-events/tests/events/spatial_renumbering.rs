@@ -3,7 +3,7 @@
 //! run that keeps the user's order throughout (`spatial_order(false)`, where the internal
 //! numbering is the user's, so no permutation can hide an error in the other).
 
-mod common;
+use crate::common;
 
 use glam::{DVec2, DVec3};
 use granular_collision::PerfectSlip;

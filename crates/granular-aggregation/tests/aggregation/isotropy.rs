@@ -6,7 +6,7 @@
 //! once: lattice bonds give ⟨cos 4φ⟩ = 1 and noise-reduced lattice clusters a mass moment
 //! ⟨cos 4θ⟩ far above zero.
 
-mod common;
+use crate::common;
 
 use common::mean_se;
 use glam::{DVec2, DVec3};

@@ -11,7 +11,7 @@
 //! |v| = 3.9 m/s, incidence 5°–85° from the normal, gross sliding above 32.5°) is compared
 //! point by point.
 
-mod common;
+use crate::common;
 
 use common::{Dim, contact_point_velocity, vec};
 use granular_collision::{Body, CollisionLaw, Coulomb, Regime};

@@ -1,0 +1,15 @@
+//! The integration tests of granular-contact, one binary: each module is named after the
+//! physics or the property it checks.
+
+mod bad_input;
+mod bouncing_ball;
+mod box_corner;
+mod graph_properties;
+mod hard_packings;
+mod incline;
+mod newtons_cradle;
+mod periodic_collision;
+mod resting_column;
+mod settling_pile;
+mod single_impact;
+mod vibrated_plate;

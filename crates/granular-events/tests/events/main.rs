@@ -1,0 +1,15 @@
+//! The integration tests of granular-events, one binary: each module is named after the
+//! physics or the property it checks.
+
+mod bad_input;
+mod bouncing_ball_collapse;
+mod calendars_and_gravity_gas;
+mod common;
+mod haff_cooling;
+mod hard_sphere_pressure;
+mod mcnamara_young_collapse;
+mod newtons_cradle;
+mod resting_bed;
+mod sampling_at_user_times;
+mod spatial_renumbering;
+mod walls_and_gravity;

@@ -1,0 +1,7 @@
+//! The integration tests of granular-fractal, one binary: each module is named after the
+//! physics or the property it checks.
+
+mod box_counts_and_fit_ranges;
+mod dla_cluster;
+mod exact_fractal_dimensions;
+mod rigid_motion_invariance;

@@ -1,0 +1,18 @@
+//! The integration tests of granular-soft, one binary: each module is named after the
+//! physics or the property it checks.
+
+mod bad_input;
+mod chung_ooi;
+mod collision_invariants;
+mod contact_stress;
+mod energy_conservation;
+mod extreme_overlap;
+mod linear_restitution;
+mod monodisperse;
+mod moving_wall;
+mod neighbour_search;
+mod parry_walls;
+mod resting_column;
+mod rolling_resistance;
+mod spatial_order;
+mod viscoelastic_restitution;
