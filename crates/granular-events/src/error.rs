@@ -51,6 +51,18 @@ pub enum EventsError {
         /// `"position"` or `"velocity"`.
         what: &'static str,
     },
+    /// A table of laws per material pair does not cover a material the scene uses.
+    #[error(
+        "the {what} law table covers {materials} materials, but the scene uses material {material}"
+    )]
+    LawTable {
+        /// `"particle–particle"` or `"particle–wall"`.
+        what: &'static str,
+        /// The material id without a law.
+        material: granular_scene::MaterialId,
+        /// Materials the table covers.
+        materials: usize,
+    },
     /// The scene uses something this engine does not simulate.
     #[error("unsupported scene: {0}")]
     Unsupported(String),

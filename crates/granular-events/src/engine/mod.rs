@@ -23,6 +23,7 @@
 //! is an event, so neighbours are always in adjacent cells and an event costs O(1)
 //! predictions; periodic boundaries wrap at the cell step.
 
+mod laws;
 mod predict;
 mod process;
 mod renumber;
@@ -32,13 +33,14 @@ use std::time::Instant;
 use granular_collision::{Body, CollisionLaw};
 use granular_core::Spin;
 use granular_scene::wall::{Flight, Impact, Motion, WallKind};
-use granular_scene::{BackwardsInTime, Engine, ParryVector, Scene, SceneWall, Wall};
+use granular_scene::{BackwardsInTime, Engine, PairTable, ParryVector, Scene, SceneWall, Wall};
 
 use crate::calendar::{EventCalendar, TournamentTree};
 use crate::cells::{CellList, Near, Place};
 use crate::collapse::{CollapseDetector, CollapsePolicy, Track};
 use crate::error::EventsError;
 use crate::stats::Stats;
+use laws::Laws;
 
 pub(crate) use predict::{Images, Quadratic, State, bound_above, exit_time};
 
@@ -321,8 +323,8 @@ pub enum EventKind {
 #[derive(Debug, Clone)]
 pub struct EngineBuilder<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     scene: Scene<V, S>,
-    law: L,
-    wall_law: L,
+    laws: PairTable<L>,
+    wall_laws: PairTable<L>,
     detector: CollapseDetector,
     policy: CollapsePolicy,
     tc: Option<f64>,
@@ -334,13 +336,16 @@ pub struct EngineBuilder<V: ParryVector, S: Spin, L, Q = TournamentTree> {
 }
 
 impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>> EventDriven<V, S, L> {
-    /// A builder for `scene` with `law` for particle–particle and particle–wall collisions.
+    /// A builder for `scene` with `law` for every particle–particle and particle–wall
+    /// collision, whatever the materials ([`PairTable::uniform`]); see
+    /// [`EngineBuilder::laws`] for a law per material pair.
     #[must_use]
     pub fn builder(scene: Scene<V, S>, law: L) -> EngineBuilder<V, S, L> {
+        let materials = scene.materials().len();
         EngineBuilder {
             scene,
-            law,
-            wall_law: law,
+            laws: PairTable::uniform(law, materials),
+            wall_laws: PairTable::uniform(law, materials),
             detector: CollapseDetector::default(),
             policy: CollapsePolicy::Fail,
             tc: None,
@@ -354,10 +359,51 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>> EventDriven<V, S, L> {
 }
 
 impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBuilder<V, S, L, Q> {
-    /// A different law for particle–wall collisions (the wall is an immovable body).
+    /// A different law for every particle–wall collision (the wall is an immovable body).
     #[must_use]
     pub fn wall_law(mut self, law: L) -> Self {
-        self.wall_law = law;
+        self.wall_laws = PairTable::uniform(law, self.scene.materials().len());
+        self
+    }
+
+    /// The particle–particle law per pair of the scene's materials: a collision of
+    /// particles of materials a and b uses `laws.get(a, b)` (build the table with
+    /// [`PairTable::particle_pairs`] from [`Scene::materials`]).
+    ///
+    /// ```
+    /// use granular_events::EventDriven;
+    /// use granular_collision::PerfectSlip;
+    /// use granular_core::Restitution;
+    /// use granular_scene::{Material, PairTable, ParticleInit, Scene};
+    /// use glam::DVec2;
+    ///
+    /// // Two species, e = 0.9 and 0.5; unlike pairs get √(0.9·0.5).
+    /// let scene = Scene::<DVec2>::builder()
+    ///     .material(Material::new(1.0, 1.0, 0.25, 0.9)?)
+    ///     .material(Material::new(1.0, 1.0, 0.25, 0.5)?)
+    ///     .particle(ParticleInit::new(DVec2::new(0.0, 0.0), 0.5))
+    ///     .particle(ParticleInit::new(DVec2::new(2.0, 0.0), 0.5).material(1))
+    ///     .build()?;
+    /// let laws = PairTable::particle_pairs(scene.materials(), |a, b| {
+    ///     Restitution::new(a.pair(b).restitution).map(PerfectSlip::new)
+    /// })?;
+    /// let engine = EventDriven::builder(scene, PerfectSlip::new(Restitution::ELASTIC))
+    ///     .laws(laws)
+    ///     .build()?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn laws(mut self, laws: PairTable<L>) -> Self {
+        self.laws = laws;
+        self
+    }
+
+    /// The particle–wall law per (particle material, wall material), from
+    /// [`PairTable::wall_pairs`]: a particle of material p hitting a wall of material w
+    /// uses `laws.get(p, w)`.
+    #[must_use]
+    pub fn wall_laws(mut self, laws: PairTable<L>) -> Self {
+        self.wall_laws = laws;
         self
     }
 
@@ -427,8 +473,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
     pub fn calendar<Q2: EventCalendar>(self) -> EngineBuilder<V, S, L, Q2> {
         EngineBuilder {
             scene: self.scene,
-            law: self.law,
-            wall_law: self.wall_law,
+            laws: self.laws,
+            wall_laws: self.wall_laws,
             detector: self.detector,
             policy: self.policy,
             tc: self.tc,
@@ -568,8 +614,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         // Without dissipation there is no inelastic collapse: the detector's per-particle
         // history (a cache line read and written for both partners of every collision) is
         // not kept. The wall law only matters when there are walls.
-        let conserves_energy = CollisionLaw::<V, S>::conserves_energy(&self.law)
-            && (scene.walls().is_empty() || CollisionLaw::<V, S>::conserves_energy(&self.wall_law));
+        let laws = Laws::new(&scene, &order, self.laws, self.wall_laws)?;
+        let conserves_energy = laws.conserve_energy::<V, S>(!scene.walls().is_empty());
         let mut engine = EventDriven {
             uniform_body,
             uniform_radius: same(&radius).map(|a| 2.0 * a),
@@ -583,8 +629,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             rank,
             walls: scene.walls().to_vec(),
             scene,
-            law: self.law,
-            wall_law: self.wall_law,
+            laws,
             time: 0.0,
             state,
             collisions_high: vec![0; n],
@@ -726,8 +771,8 @@ fn check_start<V: ParryVector, S: Spin>(
 #[derive(Debug, Clone)]
 pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     scene: Scene<V, S>,
-    law: L,
-    wall_law: L,
+    /// The law of each particle–particle and particle–wall collision.
+    laws: Laws<L>,
     time: f64,
     state: Vec<State<V>>,
     radius: Vec<f64>,

@@ -47,7 +47,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             elastic(&mut bi, &mut bj, n)
         } else {
             let outcome: Outcome<V, S> =
-                self.law.collide(&bi, &bj, UnitVector::new_unchecked(n))?;
+                self.laws
+                    .pair(i, j)
+                    .collide(&bi, &bj, UnitVector::new_unchecked(n))?;
             outcome.apply(&mut bi, &mut bj);
             (outcome.impulse, outcome.dissipated)
         };
@@ -97,9 +99,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let dissipated = if self.forced_elastic(i, None, -g_n) {
             elastic(&mut bi, &mut bw, c.normal).1
         } else {
+            let law = self.laws.wall(i, self.walls[w].material);
             let outcome: Outcome<V, S> =
-                self.wall_law
-                    .collide(&bi, &bw, UnitVector::new_unchecked(c.normal))?;
+                law.collide(&bi, &bw, UnitVector::new_unchecked(c.normal))?;
             outcome.apply(&mut bi, &mut bw);
             outcome.dissipated
         };

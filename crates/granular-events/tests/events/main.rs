@@ -12,4 +12,5 @@ mod newtons_cradle;
 mod resting_bed;
 mod sampling_at_user_times;
 mod spatial_renumbering;
+mod species_laws;
 mod walls_and_gravity;
