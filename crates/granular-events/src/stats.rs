@@ -1,5 +1,7 @@
 //! What a run of the event-driven engine reports.
 
+use granular_scene::observables_stress::Tensor;
+
 /// Counts and sums over one call of `advance_to` (or, from
 /// [`EventDriven::totals`](crate::EventDriven::totals), since the engine started).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -21,6 +23,9 @@ pub struct Stats {
     /// Collision virial Σ J·r_ij over particle–particle collisions (J the impulse on i,
     /// r_ij = r_i − r_j at contact).
     pub virial: f64,
+    /// Collision virial tensor Σ r_ij,a J_b over particle–particle collisions (its trace is
+    /// [`virial`](Self::virial)); only the first d rows and columns are used.
+    pub virial_tensor: Tensor,
     /// Kinetic energy dissipated by collisions.
     pub dissipated: f64,
     /// ∫ E_kin dt of the translational kinetic energy (exact without gravity, where E_kin
@@ -79,6 +84,17 @@ impl Stats {
         (2.0 * self.mean_kinetic_energy() / d + self.virial / (d * self.duration())) / volume
     }
 
+    /// The collisional part of the pressure tensor over the interval, Σ r_ij,a J_b /(V Δt)
+    /// for a system of volume `volume`: the momentum the collisions carry across a plane,
+    /// per area and time. Add the kinetic part
+    /// ([`kinetic_pressure_tensor`](granular_scene::observables_stress::kinetic_pressure_tensor),
+    /// averaged over the interval) for the pressure tensor.
+    #[must_use]
+    pub fn collisional_pressure_tensor(&self, volume: f64) -> Tensor {
+        let scale = 1.0 / (volume * self.duration());
+        self.virial_tensor.map(|row| row.map(|x| x * scale))
+    }
+
     /// Adds the counts and sums of `other` (a later interval) to these.
     pub fn absorb(&mut self, other: &Self) {
         self.end = other.end;
@@ -88,6 +104,11 @@ impl Stats {
         self.crossings += other.crossings;
         self.stale += other.stale;
         self.virial += other.virial;
+        for (row, other_row) in self.virial_tensor.iter_mut().zip(&other.virial_tensor) {
+            for (x, y) in row.iter_mut().zip(other_row) {
+                *x += y;
+            }
+        }
         self.dissipated += other.dissipated;
         self.kinetic_integral += other.kinetic_integral;
         self.wall_seconds += other.wall_seconds;

@@ -44,6 +44,8 @@ pub mod generate;
 pub mod io;
 pub mod material;
 pub mod observables;
+pub mod observables_rdf;
+pub mod observables_stress;
 pub mod pair_table;
 pub mod particles;
 pub mod scene;

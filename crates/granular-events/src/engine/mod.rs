@@ -634,6 +634,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             state,
             collisions_high: vec![0; n],
             agenda,
+            unwrap: if images.any {
+                vec![V::ZERO; n]
+            } else {
+                Vec::new()
+            },
             queue: Q::with_particles(n),
             cells,
             images,
@@ -792,6 +797,9 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     /// collision touches no line for its count beyond the state it writes anyway.
     collisions_high: Vec<u32>,
     agenda: Vec<Agenda>,
+    /// What each particle's position lost to periodic wraps (position + this is its
+    /// continuous trajectory); empty without periodic axes.
+    unwrap: Vec<V>,
     queue: Q,
     cells: CellList<V>,
     images: Images<V>,
@@ -849,6 +857,20 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 .sum();
         }
         self.kinetic
+    }
+
+    /// The particles' positions now along their continuous trajectories, in the scene's
+    /// numbering: the scene's positions are folded back into the periodic box, these are
+    /// not (each periodic wrap is counted), as the mean squared displacement needs
+    /// ([`mean_squared_displacement`](granular_scene::observables_stress::mean_squared_displacement)).
+    #[must_use]
+    pub fn unwrapped_positions(&self) -> Vec<V> {
+        let mut out = vec![V::ZERO; self.state.len()];
+        for k in 0..self.state.len() {
+            let (p, _) = self.state[k].at(self.time, self.accel(k), self.has_gravity);
+            out[self.user(k)] = p + self.unwrap.get(k).copied().unwrap_or(V::ZERO);
+        }
+        out
     }
 
     /// Whether particle `i` is in resting contact with a floor.
@@ -1215,6 +1237,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             if shift != 0.0 {
                 let s = &mut self.state[i];
                 s.pos.set(axis, s.pos.get(axis) + shift);
+                let u = &mut self.unwrap[i];
+                u.set(axis, u.get(axis) - shift);
             }
             self.predict_crossing(i);
             self.predict_events(i, Some((axis, dir)));

@@ -59,6 +59,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.omega[j] = bj.omega;
         self.kinetic += self.pair_energy(&bi, &bj) - ke_before;
         self.run.virial += impulse.dot(dr);
+        for a in 0..V::DIM {
+            for b in 0..V::DIM {
+                self.run.virial_tensor[a][b] += dr.get(a) * impulse.get(b);
+            }
+        }
         self.run.dissipated += dissipated;
         self.run.collisions += 1;
         self.since_renumbered += 1;

@@ -74,6 +74,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         permute(&mut self.tracks, &order);
         permute(&mut self.resting, &order);
         permute(&mut self.laws.material, &order);
+        permute(&mut self.unwrap, &order);
         for a in &mut self.agenda {
             if a.kind == Kind::Pair {
                 a.partner = new_index[a.partner as usize];

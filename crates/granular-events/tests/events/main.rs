@@ -5,6 +5,7 @@ mod bad_input;
 mod bouncing_ball_collapse;
 mod calendars_and_gravity_gas;
 mod common;
+mod elastic_gas_observables;
 mod haff_cooling;
 mod hard_sphere_pressure;
 mod mcnamara_young_collapse;
