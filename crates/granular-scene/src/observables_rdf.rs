@@ -20,12 +20,14 @@ use crate::particles::Particles;
 ///         ParticleInit::new(DVec2::new((k % 10) as f64 + 0.5, (k / 10) as f64 + 0.5), 0.4)
 ///     }))
 ///     .build()?;
-/// let mut g = RadialDistribution::new(3.0, 30, 100.0)?;
+/// let mut g = RadialDistribution::new(3.0, 20, 100.0)?;
 /// g.add(scene.particles(), scene.boundaries(), 0.0);
-/// // The square lattice: 4 neighbours at r = 1 in the bin [1.0, 1.1).
-/// let (r, value) = g.values().nth(10).unwrap();
-/// assert!((r - 1.05).abs() < 1e-12);
-/// assert!((value - 4.0 / (100.0 / 100.0 * core::f64::consts::PI * (1.1f64.powi(2) - 1.0))).abs() < 1e-9);
+/// // The square lattice: 4 neighbours at r = 1, in the bin [0.90, 1.05): 200 pairs where
+/// // an ideal gas of N = 100 in V = 100 puts N(N − 1)/(2V) · π(1.05² − 0.9²).
+/// let (r, value) = g.values().nth(6).unwrap();
+/// assert!((r - 0.975).abs() < 1e-12);
+/// let ideal = 100.0 * 99.0 / 200.0 * core::f64::consts::PI * (1.05f64.powi(2) - 0.81);
+/// assert!((value - 200.0 / ideal).abs() < 1e-9 * value);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
