@@ -239,6 +239,16 @@ impl<V: Vector> CellList<V> {
         shift
     }
 
+    /// Moves particle `i`, at `place`, to the cell holding position `p` (a jump, not a
+    /// step: a particle crossing a sliding boundary lands anywhere along the flow).
+    pub fn relocate(&mut self, i: usize, place: &mut Place, p: V) {
+        let old = self.index(place.cell);
+        self.remove(old, i as u32);
+        place.cell = self.coords_of(p);
+        let new = self.index(place.cell);
+        self.insert(new, i as u32);
+    }
+
     /// The particles cell by cell, cells in row-major order (x fastest), members in their
     /// order within a cell: `order[new] = old`, the permutation that numbers the particles
     /// in cell order. O(N + cells), no sort.

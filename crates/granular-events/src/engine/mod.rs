@@ -27,6 +27,7 @@ mod laws;
 mod predict;
 mod process;
 mod renumber;
+mod shear;
 
 use std::time::Instant;
 
@@ -41,6 +42,7 @@ use crate::collapse::{CollapseDetector, CollapsePolicy, Track};
 use crate::error::EventsError;
 use crate::stats::Stats;
 use laws::Laws;
+use shear::Shear;
 
 pub(crate) use predict::{Images, Quadratic, State, bound_above, exit_time};
 
@@ -512,11 +514,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
                 self.renumber_every,
             )?
         };
-        if scene.boundaries().lees_edwards.is_some() {
-            return Err(EventsError::Unsupported(
-                "Lees–Edwards boundaries are not simulated by the event-driven engine".into(),
-            ));
-        }
         let p = scene.particles();
         let n = p.len();
         if n >= u32::MAX as usize {
@@ -554,6 +551,10 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             }
         }
         let mut cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
+        let shear = bounds
+            .lees_edwards
+            .map(|le| sheared(le, &scene, &cells, lo, hi, periodic))
+            .transpose()?;
         let places = cells.fill(p.positions());
         let images = Images::new(periodic, length);
         check_start(&scene, &cells, &places, &images)?;
@@ -642,6 +643,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             queue: Q::with_particles(n),
             cells,
             images,
+            shear,
             gravity,
             has_gravity: gravity.length_squared() > 0.0,
             lookahead,
@@ -674,6 +676,34 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         }
         Ok(engine)
     }
+}
+
+/// The sliding boundary of a scene, if the engine can simulate it: no gravity and no walls
+/// (uniform shear flow needs neither), and at least four cells along every periodic axis
+/// (the images of a pair within the box are then the nearest ones).
+fn sheared<V: ParryVector, S: Spin>(
+    le: granular_scene::LeesEdwards,
+    scene: &Scene<V, S>,
+    cells: &CellList<V>,
+    lo: V,
+    hi: V,
+    periodic: [bool; 3],
+) -> Result<Shear, EventsError> {
+    if scene.gravity().is_some() || !scene.walls().is_empty() {
+        return Err(EventsError::Unsupported(
+            "Lees–Edwards boundaries with gravity or walls (uniform shear flow has neither)".into(),
+        ));
+    }
+    for a in (0..V::DIM).filter(|&a| periodic[a]) {
+        if cells.dims[a] < 4 {
+            return Err(EventsError::Unsupported(format!(
+                "Lees–Edwards boundaries need at least four cells of a diameter along periodic \
+                 axis {a} (the box holds {})",
+                cells.dims[a]
+            )));
+        }
+    }
+    Ok(Shear::new(le, lo, hi, periodic))
 }
 
 /// The grid region of a scene without a domain: the particles' bounding box and any box
@@ -803,6 +833,8 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     queue: Q,
     cells: CellList<V>,
     images: Images<V>,
+    /// The sliding boundary, if any (the slow path of [`shear`]).
+    shear: Option<Shear>,
     gravity: V,
     has_gravity: bool,
     lookahead: f64,
@@ -996,6 +1028,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// after a step along `layer = (axis, dir)` — only against the newly adjacent layer,
     /// keeping the still valid earlier predictions.
     fn predict_events(&mut self, i: usize, layer: Option<(usize, i32)>) {
+        if self.in_sliding_row(i) {
+            // Next to the sliding boundary (no walls, no gravity in sheared scenes): the
+            // sheared scan. Elsewhere the stencil never crosses it, and the plain one holds.
+            let start = layer.map_or(Best::NONE, |_| self.agenda[i].best());
+            let best = self.scan_sheared(i, start);
+            self.set_best(i, best);
+            return;
+        }
         let layer = layer.filter(|&(axis, _)| self.cells.layers_distinct(axis));
         let mut best = match layer {
             Some(_) => self.agenda[i].best(),
@@ -1209,8 +1249,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             let (x, v) = (&mut pos[i as usize], &mut vel[i as usize]);
             *x = s.pos;
             *v = s.vel;
-            let mut dummy = s.vel;
-            bounds.wrap(x, &mut dummy, t);
+            // Through a sliding boundary the velocity changes with the position.
+            bounds.wrap(x, v, t);
         }
         if S::ROTATES {
             let omegas = p.omegas_mut();
@@ -1239,6 +1279,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 s.pos.set(axis, s.pos.get(axis) + shift);
                 let u = &mut self.unwrap[i];
                 u.set(axis, u.get(axis) - shift);
+            }
+            if shift != 0.0 && self.shear.is_some_and(|sh| sh.gradient == axis) {
+                self.slide(i, shift);
+                self.predict(i);
+                return Ok(EventKind::CellCrossing { particle: i });
             }
             self.predict_crossing(i);
             self.predict_events(i, Some((axis, dir)));

@@ -28,7 +28,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     pub(super) fn pair_collision(&mut self, i: usize, j: usize) -> Result<(), EventsError> {
         self.bring(i);
         self.bring(j);
-        let dr = self.images.nearest(self.state[i].pos - self.state[j].pos);
+        let raw = self.state[i].pos - self.state[j].pos;
+        // Through a sliding boundary j's image moves at `kick` relative to j.
+        let (dr, kick) = match &self.shear {
+            None => (self.images.nearest(raw), None),
+            Some(sh) => {
+                let (dr, k) = sh.nearest(raw, self.time);
+                (dr, (k != 0.0).then(|| sh.image_velocity::<V>(k)))
+            }
+        };
         let Some(n) = dr.try_normalize() else {
             // Coincident centres: no normal exists. Only reachable from a start overlap the
             // builder rejects, so report it as that overlap.
@@ -43,6 +51,10 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let dv = bi.velocity - bj.velocity;
         let g_n = dv.dot(n);
         let ke_before = self.pair_energy(&bi, &bj);
+        if let Some(kick) = kick {
+            bj.velocity += kick;
+        }
+        let g_n = kick.map_or(g_n, |_| (bi.velocity - bj.velocity).dot(n));
         let (impulse, dissipated) = if self.forced_elastic(i, Some(j), -g_n) {
             elastic(&mut bi, &mut bj, n)
         } else {
@@ -53,6 +65,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             outcome.apply(&mut bi, &mut bj);
             (outcome.impulse, outcome.dissipated)
         };
+        if let Some(kick) = kick {
+            bj.velocity -= kick;
+        }
         self.state[i].vel = bi.velocity;
         self.state[j].vel = bj.velocity;
         self.omega[i] = bi.omega;

@@ -148,17 +148,27 @@ fn invalid_remedies_and_detector_settings_are_rejected() {
 }
 
 #[test]
-fn lees_edwards_and_tiny_periodic_boxes_are_unsupported() {
-    let sheared = Scene::<DVec2>::builder()
-        .domain(DVec2::ZERO, DVec2::splat(10.0))
-        .lees_edwards(0.1, 0, 1)
-        .particle(ParticleInit::new(DVec2::splat(5.0), 0.5))
-        .build()
-        .unwrap();
-    assert!(matches!(
-        EventDriven::builder(sheared, law()).build(),
-        Err(EventsError::Unsupported(_))
-    ));
+fn lees_edwards_with_gravity_or_few_cells_and_tiny_periodic_boxes_are_unsupported() {
+    let sheared = |side: f64, gravity: f64| {
+        Scene::<DVec2>::builder()
+            .domain(DVec2::ZERO, DVec2::splat(side))
+            .lees_edwards(0.1, 0, 1)
+            .gravity(DVec2::new(0.0, -gravity))
+            .particle(ParticleInit::new(DVec2::splat(0.5 * side), 0.5))
+            .build()
+            .unwrap()
+    };
+    assert!(
+        EventDriven::builder(sheared(10.0, 0.0), law())
+            .build()
+            .is_ok()
+    );
+    for (side, gravity) in [(10.0, 1.0), (3.5, 0.0)] {
+        assert!(matches!(
+            EventDriven::builder(sheared(side, gravity), law()).build(),
+            Err(EventsError::Unsupported(_))
+        ));
+    }
     let tiny = Scene::<DVec2>::builder()
         .domain(DVec2::ZERO, DVec2::splat(1.5))
         .periodic([true, true])

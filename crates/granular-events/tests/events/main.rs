@@ -14,4 +14,5 @@ mod resting_bed;
 mod sampling_at_user_times;
 mod spatial_renumbering;
 mod species_laws;
+mod uniform_shear;
 mod walls_and_gravity;
