@@ -197,8 +197,10 @@ fn enskog_viscosity(eta: f64, kt: f64) -> f64 {
 
 /// The dilute elastic gas (packing 0.05, 1372 spheres) sheared at γ̇ τ ≈ 0.04: −P_xy/γ̇
 /// over Enskog's η at the instantaneous temperature, within 5 %. The gas heats (the rate
-/// of relative heating is ≈ (γ̇ τ)² of the collision rate, slow), so each interval is
-/// compared at its own temperature.
+/// of relative heating is ≈ (γ̇ τ)² of the collision rate, slow), so each interval of 0.5
+/// (a third of a collision time: the kinetic stress is sampled densely, else its sampling
+/// noise doubles the error) is compared at its own temperature. The statistical error
+/// (block averages) is about 1.5 %; the shear-rate dependence of η is O((γ̇ τ)²) < 0.2 %.
 #[test]
 fn shear_viscosity_of_the_dilute_gas_against_chapman_enskog() {
     let (eta, rate) = (0.05, 0.03);
@@ -208,7 +210,7 @@ fn shear_viscosity_of_the_dilute_gas_against_chapman_enskog() {
         .unwrap();
     // The stress relaxes within a few collision times.
     run(&mut engine, rate, 10, 1.0, 4);
-    let a = run(&mut engine, rate, 400, 5.0, 4);
+    let a = run(&mut engine, rate, 4000, 0.5, 4);
     let ratios: Vec<f64> = a
         .shear_stress
         .iter()
@@ -216,11 +218,12 @@ fn shear_viscosity_of_the_dilute_gas_against_chapman_enskog() {
         .map(|(p_xy, &kt)| -p_xy / rate / enskog_viscosity(eta, kt))
         .collect();
     let r = mean(&ratios);
-    let sd = (ratios.iter().map(|x| (x - r).powi(2)).sum::<f64>() / (ratios.len() - 1) as f64)
-        .sqrt()
-        / (ratios.len() as f64).sqrt();
+    let sd = block_error(&ratios);
     eprintln!(
-        "η/η_Enskog = {r:.4} ± {sd:.4}, T from {:.3} to {:.3}, slope/γ̇ = {:.4}",
+        "η/η_Enskog = {r:.4} ± {sd:.4} after {} collisions in {:.1} s, T from {:.3} to {:.3}, \
+         slope/γ̇ = {:.4}",
+        engine.totals().collisions,
+        engine.totals().wall_seconds,
         a.temperature[0],
         a.temperature[a.temperature.len() - 1],
         a.slope / rate
