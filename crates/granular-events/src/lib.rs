@@ -7,7 +7,9 @@
 //!   granular-scene), built by [`EventDriven::builder`] from a [`Scene`](granular_scene::Scene)
 //!   and a collision law of granular-collision. Particle–particle collisions in free flight
 //!   and under gravity, walls through their time-of-impact query (exact planes and boxes,
-//!   parry shapes, vibrating plates), cell crossings, periodic images, delayed states.
+//!   parry shapes, vibrating plates), cell crossings, periodic images, Lees–Edwards
+//!   (sliding-brick) boundaries for uniform shear flow, delayed states. A law per pair of
+//!   the scene's materials ([`EngineBuilder::laws`], [`EventDriven::from_materials`]).
 //!   Angular state exists only when the scene's spin model is
 //!   [`Spinning`](granular_core::Spinning), which frictional laws require.
 //! - [`calendar`]: the [`EventCalendar`] trait, [`TournamentTree`] (default) and
@@ -17,8 +19,9 @@
 //!   velocity threshold, velocity-dependent restitution (a law), resting contact. Laws
 //!   that conserve energy cannot collapse: for them only the guard against a stalled
 //!   clock runs, with no per-particle history.
-//! - [`Stats`]: collisions, events, collision virial (pressure), dissipation, mean free
-//!   time, speed.
+//! - [`Stats`]: collisions, events, collision virial and its tensor (pressure tensor),
+//!   dissipation, mean free time, speed; [`EventDriven::unwrapped_positions`] for the mean
+//!   squared displacement.
 //! - [`gas::periodic_gas`] and [`gas::lattice_gas`]: the hard-sphere gas in a periodic box,
 //!   ready to run (random or lattice start).
 //!

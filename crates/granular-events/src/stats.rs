@@ -97,6 +97,19 @@ impl Stats {
 
     /// Adds the counts and sums of `other` (a later interval) to these.
     pub fn absorb(&mut self, other: &Self) {
+        self.absorb_counts(other);
+        for (row, other_row) in self.virial_tensor.iter_mut().zip(&other.virial_tensor) {
+            for (x, y) in row.iter_mut().zip(other_row) {
+                *x += y;
+            }
+        }
+    }
+
+    /// [`absorb`](Self::absorb) without the virial tensor, which the engine adds to its
+    /// totals at each collision (so that an event, most of which are not collisions, pays
+    /// nothing for it).
+    #[inline]
+    pub(crate) fn absorb_counts(&mut self, other: &Self) {
         self.end = other.end;
         self.events += other.events;
         self.collisions += other.collisions;
@@ -104,11 +117,6 @@ impl Stats {
         self.crossings += other.crossings;
         self.stale += other.stale;
         self.virial += other.virial;
-        for (row, other_row) in self.virial_tensor.iter_mut().zip(&other.virial_tensor) {
-            for (x, y) in row.iter_mut().zip(other_row) {
-                *x += y;
-            }
-        }
         self.dissipated += other.dissipated;
         self.kinetic_integral += other.kinetic_integral;
         self.wall_seconds += other.wall_seconds;

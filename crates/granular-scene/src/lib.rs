@@ -12,6 +12,8 @@
 //! - the [`Engine`] trait the event-driven, soft and contact-dynamics engines implement;
 //! - [`generate`]: lattice packings, random placement, Maxwell–Boltzmann velocities;
 //! - [`observables`]: energies, momenta, temperature, packing fraction, coordination;
+//!   [`observables_rdf`]: the radial distribution function and its contact value;
+//!   [`observables_stress`]: the kinetic pressure tensor and the mean squared displacement;
 //! - [`io`]: CSV and legacy VTK output, LAMMPS data files.
 //!
 //! ```

@@ -1362,7 +1362,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.kinetic_step(t);
         self.time = t;
         let kind = self.process(i);
-        self.totals.absorb(&self.run);
+        self.totals.absorb_counts(&self.run);
         Ok(Some(Event {
             time: t,
             kind: self.in_user_numbering(kind?),
@@ -1398,6 +1398,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
             end: self.time,
             ..Stats::default()
         };
+        // Collisions add their virial tensor to the totals; the interval's is the change.
+        let tensor_before = self.totals.virial_tensor;
         let result = self.run_until(t);
         if result.is_ok() {
             self.kinetic_step(t);
@@ -1406,7 +1408,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
         self.synchronise();
         self.run.end = self.time;
         self.run.wall_seconds = clock.elapsed().as_secs_f64();
-        self.totals.absorb(&self.run);
+        self.totals.absorb_counts(&self.run);
+        let rows = self.totals.virial_tensor.iter().zip(&tensor_before);
+        for (out, (now, before)) in self.run.virial_tensor.iter_mut().zip(rows) {
+            for (x, (a, b)) in out.iter_mut().zip(now.iter().zip(before)) {
+                *x = a - b;
+            }
+        }
         result.map(|()| self.run)
     }
 }
