@@ -12,6 +12,7 @@ mod mcnamara_young_collapse;
 mod newtons_cradle;
 mod resting_bed;
 mod sampling_at_user_times;
+mod sheared_reference;
 mod spatial_renumbering;
 mod species_laws;
 mod uniform_shear;
