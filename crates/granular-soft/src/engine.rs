@@ -6,6 +6,7 @@ use granular_scene::{BackwardsInTime, Boundaries, Engine, Scene};
 
 use crate::contacts::{self, Contact};
 use crate::error::SoftError;
+use crate::finite::StateColumns;
 use crate::integrator::{Integrator, State, VelocityVerlet};
 use crate::law::{ContactForce, PairProperties};
 use crate::neighbour::VerletList;
@@ -606,7 +607,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
         core::mem::swap(&mut self.force, &mut self.prev_force);
         core::mem::swap(&mut self.torque, &mut self.prev_torque);
-        let result = self.compute_forces(t, dt);
+        let result = self
+            .compute_forces(t, dt)
+            .and_then(|()| self.check_finite(t));
         self.since_anchor += 1;
         self.time = self.anchor + self.since_anchor as f64 * self.dt;
         self.steps += 1;
@@ -788,60 +791,88 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     }
 
     /// Takes steps until `t`; the last one is shortened to land on `t` exactly.
+    ///
+    /// A step that fails (an overlap too deep, a non-finite value, a step too large for the
+    /// contacts found at a list rebuild) is not kept: the engine returns to the state at the
+    /// start of the call (one copy of it is kept per call) and takes again the steps that
+    /// succeeded, which gives bitwise the state a call up to the last good step would have
+    /// left. A retry then fails in the same way.
     fn run_to(&mut self, t: f64) -> Result<SoftStats, SoftError> {
         BackwardsInTime::check(self.time, t)?;
         let before = (self.steps, self.list.builds());
+        let start = self.clone();
+        if let Err((error, good)) = self.take_steps(t, u64::MAX) {
+            *self = start;
+            // The replay repeats steps that succeeded: it cannot fail.
+            let replay = self.take_steps(t, good);
+            debug_assert!(replay.is_ok(), "the replay of good steps failed");
+            self.sync();
+            return Err(error);
+        }
+        self.sync();
+        Ok(SoftStats {
+            steps: self.steps - before.0,
+            rebuilds: self.list.builds() - before.1,
+            ..self.last
+        })
+    }
+
+    /// Up to `limit` steps towards `t` (all of them, landing on `t`, unless the limit stops
+    /// them first). On failure returns the error and the number of steps that succeeded.
+    fn take_steps(&mut self, t: f64, limit: u64) -> Result<(), (SoftError, u64)> {
         let dt = self.dt;
-        let mut result = Ok(());
+        let mut taken = 0;
         // The correction of a step is deferred to the next step's prediction, which the
         // integrator may fuse with it; `pending` holds the length of the step to correct.
-        // A failed step is not corrected (as before: its forces are not trusted).
         let mut pending = None;
         // Whole steps, then one shorter step onto `t`; a remainder below 10⁻⁶ dt is dropped.
         while t - self.time > 1e-6 * dt {
+            if taken == limit {
+                self.finish(&mut pending);
+                return Ok(());
+            }
             let h = (t - self.time).min(dt);
             let short = h < dt * (1.0 - 1e-6);
             if short {
                 self.finish(&mut pending);
                 self.integrator.rescale(dt, h);
             }
-            result = self.step(h, pending.take());
-            if result.is_ok() {
-                pending = Some(h);
-            }
+            self.step(h, pending.take()).map_err(|e| (e, taken))?;
+            taken += 1;
+            pending = Some(h);
             if short {
                 self.finish(&mut pending);
                 self.integrator.rescale(h, dt);
                 self.set_time(t);
             }
-            if result.is_err() {
-                break;
-            }
         }
         self.finish(&mut pending);
-        if result.is_ok() && self.time < t {
+        // The last correction moved the state after the step's own check.
+        self.check_finite(self.time)
+            .map_err(|e| (e, taken.saturating_sub(1)))?;
+        if self.time < t {
             self.set_time(t);
         }
-        self.sync();
-        result?;
-        // The overlap check stops runs before they blow up; with it disabled, a run can still
-        // diverge, and that must surface as an error, not as NaN in the scene.
-        if let Some(index) = self
-            .x
-            .iter()
-            .zip(&self.v)
-            .position(|(x, v)| !(x.is_finite() && v.is_finite()))
-        {
-            return Err(SoftError::NonFinite {
-                index: self.user_index(index),
-                time: self.time,
-            });
+        Ok(())
+    }
+
+    /// An error naming the first particle with a non-finite entry in any state column.
+    fn check_finite(&self, t: f64) -> Result<(), SoftError> {
+        let columns = StateColumns::<V, S> {
+            x: &self.x,
+            v: &self.v,
+            w: &self.w,
+            force: &self.force,
+            torque: &self.torque,
+        };
+        match columns.first_non_finite() {
+            None => Ok(()),
+            Some((k, quantity)) => Err(SoftError::NonFinite {
+                index: self.user_index(k),
+                quantity,
+                time: t,
+            }),
         }
-        Ok(SoftStats {
-            steps: self.steps - before.0,
-            rebuilds: self.list.builds() - before.1,
-            ..self.last
-        })
     }
 }
 

@@ -27,8 +27,8 @@ pub enum SoftError {
         limit: f64,
     },
     /// During a run an overlap grew beyond the allowed fraction of the smaller radius: the
-    /// contact is too soft for the impact speeds, or the step too large. The state is left
-    /// at the last step, which is finite.
+    /// contact is too soft for the impact speeds, or the step too large. The engine stands
+    /// at the last good step (the one before), and a retry fails alike.
     #[error(
         "overlap {overlap} between {what} at t = {time} exceeds {fraction} × radius {radius}: contact too soft or time step too large"
     )]
@@ -59,11 +59,15 @@ pub enum SoftError {
     /// `advance_to` a time in the past or not finite.
     #[error(transparent)]
     BackwardsInTime(#[from] BackwardsInTime),
-    /// A state became non-finite (should not happen: the overlap check fires first).
-    #[error("the state of particle {index} became non-finite at t = {time}")]
+    /// A state column (position, velocity, angular velocity, force or torque) became
+    /// non-finite: a law returned NaN, or a run with the overlap check disabled diverged. The
+    /// engine stands at the last good step.
+    #[error("the {quantity} of particle {index} became non-finite at t = {time}")]
     NonFinite {
-        /// The particle.
+        /// The particle (the scene's numbering).
         index: usize,
+        /// Which column: "position", "velocity", "angular velocity", "force" or "torque".
+        quantity: &'static str,
         /// When.
         time: f64,
     },

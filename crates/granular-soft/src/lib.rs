@@ -45,6 +45,7 @@
 pub mod contacts;
 pub mod engine;
 pub mod error;
+mod finite;
 pub mod impact;
 pub mod integrator;
 pub mod law;

@@ -7,6 +7,7 @@ mod collision_invariants;
 mod contact_stress;
 mod energy_conservation;
 mod extreme_overlap;
+mod failed_steps;
 mod linear_restitution;
 mod monodisperse;
 mod moving_wall;
