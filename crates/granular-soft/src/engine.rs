@@ -12,8 +12,9 @@ use crate::law::{ContactForce, PairProperties};
 use crate::neighbour::VerletList;
 use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
 use crate::reorder;
-use crate::timestep;
 use crate::walls::{Surface, WallLists, surfaces};
+
+mod step_check;
 
 /// Default largest overlap, as a fraction of the smaller radius, before a run stops with
 /// [`SoftError::OverlapTooLarge`].
@@ -121,8 +122,11 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         self
     }
 
-    /// The impact speed used to judge the contact time of speed-dependent (Hertz) laws
-    /// (default: twice the fastest particle plus the fastest wall, at least √(4 g a_max)).
+    /// The least impact speed at which the contact time of speed-dependent (Hertz) laws is
+    /// judged. At the build and at every list rebuild the engine takes the speeds of the
+    /// current state (the two fastest particles' speeds added for pairs; the fastest
+    /// particle's and the fastest wall's for walls), and never less than this nor than
+    /// √(4 g a_max), a fall through one diameter (default: no floor but the fall).
     #[must_use]
     pub fn impact_speed(mut self, speed: f64) -> Self {
         self.impact_speed = Some(speed);
@@ -134,9 +138,10 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     ///
     /// # Errors
     /// dt ≤ 0 or non-finite, a skin or near skin not positive, a near skin thicker than the
-    /// skin, dt > t_c/5 for the stiffest contact of the
-    /// scene, a periodic box shorter than three cut-offs, or an initial overlap beyond the
-    /// allowed fraction.
+    /// skin, a step too large for the contacts of the initial state (see
+    /// [`SoftError::TimeStepTooLarge`]; the same check runs at every list rebuild), a
+    /// periodic box shorter than three cut-offs, or an initial overlap beyond the allowed
+    /// fraction.
     pub fn build(self) -> Result<SoftEngine<V, S, L, I>, SoftError> {
         let dt = params::positive("time step dt", self.dt)?;
         let p = self.scene.particles();
@@ -163,19 +168,22 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             .into());
         }
         let wall_law = self.wall_law.unwrap_or_else(|| self.law.clone());
-        let speed = match self.impact_speed {
-            Some(v) => params::positive("impact speed", v)?,
-            None => timestep::default_impact_speed(&self.scene),
+        // The floor of the approach speeds the step check assumes: the user's impact speed,
+        // and a fall through one diameter under gravity.
+        let fall = self
+            .scene
+            .gravity()
+            .map_or(0.0, |g| (4.0 * g.length() * max_r).sqrt());
+        let impact_floor = match self.impact_speed {
+            Some(v) => params::positive("impact speed", v)?.max(fall),
+            None => fall,
         };
-        if let Some(tc) = timestep::shortest_contact_time(&self.scene, &self.law, &wall_law, speed)
-            && dt > tc / 5.0
-        {
-            return Err(SoftError::TimeStepTooLarge {
-                dt,
-                contact_time: tc,
-                limit: tc / 5.0,
-            });
-        }
+        let wall_speed = self
+            .scene
+            .walls()
+            .iter()
+            .map(|w| granular_scene::Wall::motion(w).max_speed())
+            .fold(0.0, f64::max);
         let n = p.len();
         let zero_w = S::store_omega::<V>(V::Angular::default());
         let uniform = uniform(p.radii(), p.inv_masses());
@@ -212,6 +220,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             user_torque: Vec::new(),
             batch: Vec::new(),
             uniform,
+            impact_floor,
+            wall_speed,
         };
         engine.rebuild(0.0)?;
         // The initial evaluation advances no history (dt = 0).
@@ -277,6 +287,10 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     batch: Vec<Touch<V>>,
     // The radius and inverse mass of every particle when they are all alike (bitwise).
     uniform: Option<(f64, f64)>,
+    // The least approach speed the step check assumes (the user's impact speed, a fall
+    // through one diameter), and the fastest wall.
+    impact_floor: f64,
+    wall_speed: f64,
 }
 
 /// What a step must rebuild before its forces.
@@ -525,7 +539,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             t,
             renumbered,
         );
-        Ok(())
+        self.check_step(t)
     }
 
     /// Renumbers the particles in the cell order of the coming build; returns the

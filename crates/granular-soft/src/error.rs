@@ -14,17 +14,18 @@ pub enum SoftError {
     /// The scene is unusable (wraps a scene error).
     #[error(transparent)]
     Scene(#[from] SceneError),
-    /// The time step exceeds the stability limit t_c / 5 of the stiffest contact.
-    #[error(
-        "time step {dt} exceeds t_c/5 = {limit} (contact time t_c = {contact_time} of the stiffest contact)"
-    )]
+    /// The time step exceeds the limit of the stiffest contact, found at the build or at a
+    /// list rebuild: t_c/5 for head-on contacts at the current approach speeds, and for each
+    /// spring of each touching contact the smaller of t_c/5 and half its stability limit. The
+    /// engine stands at the last good step.
+    #[error("time step {dt} exceeds {limit}, the limit set by {what}")]
     TimeStepTooLarge {
-        /// The requested step.
+        /// The step.
         dt: f64,
-        /// The contact time t_c of the stiffest, lightest contact.
-        contact_time: f64,
-        /// The largest allowed step, t_c / 5.
+        /// The largest allowed step.
         limit: f64,
+        /// The contact and spring that set the limit, with its values.
+        what: String,
     },
     /// During a run an overlap grew beyond the allowed fraction of the smaller radius: the
     /// contact is too soft for the impact speeds, or the step too large. The engine stands

@@ -32,8 +32,8 @@ use granular::scene::{Boundaries, Mass};
 use granular::soft::SoftEngine;
 use granular::soft::law::{
     ContactForce, CundallStrack, Frictional, HERTZ_TIME_FACTOR, HertzKuwabaraKono, Kinematics,
-    LinearSpringDashpot, LinearVariant, NormalLaw, PairProperties, Response, TangentialStiffness,
-    viscoelastic_restitution,
+    LinearSpringDashpot, LinearVariant, NormalLaw, PairProperties, Response, Stiffness,
+    TangentialStiffness, viscoelastic_restitution,
 };
 
 use crate::report::format_sig;
@@ -702,6 +702,10 @@ impl<L: ContactForce<DVec2, Spinning>> ContactForce<DVec2, Spinning> for Probed<
 
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64> {
         self.law.contact_time(pair, speed)
+    }
+
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        self.law.stiffness(overlap, pair)
     }
 
     fn swap_bodies(history: L::History) -> L::History {

@@ -3,7 +3,7 @@
 use granular_core::{ParameterError, params};
 use granular_scene::Material;
 
-use super::{NormalLaw, PairProperties};
+use super::{NormalLaw, PairProperties, Stiffness};
 
 /// t_c v / ξ_max of an elastic Hertz collision: 2 ∫₀¹ (1 − x^{5/2})^{−1/2} dx
 /// = (4/5) B(2/5, 1/2) (with ξ_max as below this is the familiar 2.868 prefactor).
@@ -94,6 +94,11 @@ impl NormalLaw for Hertz {
         (speed > 0.0 && speed.is_finite())
             .then(|| HERTZ_TIME_FACTOR * self.peak_overlap(pair, speed) / speed)
     }
+
+    /// k = dF/dξ = (3/2) A √ξ = 2 E* √(R* ξ).
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        Stiffness::normal(1.5 * self.prefactor(pair) * overlap.max(0.0).sqrt(), 0.0)
+    }
 }
 
 /// Hertz with Kuwabara–Kono dissipation: F = max(0, A ξ^{3/2} + B √ξ ξ̇), B = (3/2) A τ_d.
@@ -181,6 +186,13 @@ impl NormalLaw for HertzKuwabaraKono {
 
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64> {
         self.elastic.contact_time(pair, speed)
+    }
+
+    /// The elastic k = (3/2) A √ξ and the dashpot γ = ∂F/∂ξ̇ = (3/2) A τ_d √ξ.
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        let root = overlap.max(0.0).sqrt();
+        let a = self.elastic.prefactor(pair);
+        Stiffness::normal(1.5 * a * root, 1.5 * a * self.dissipative_time * root)
     }
 }
 

@@ -4,7 +4,7 @@ use core::f64::consts::PI;
 
 use granular_core::{ParameterError, params};
 
-use super::{NormalLaw, PairProperties};
+use super::{NormalLaw, PairProperties, Stiffness};
 
 /// How the linear law ends a contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -196,6 +196,10 @@ impl NormalLaw for LinearSpringDashpot {
 
     fn contact_time(&self, pair: &PairProperties, _speed: f64) -> Option<f64> {
         self.collision_time(pair.effective_mass)
+    }
+
+    fn stiffness(&self, _overlap: f64, pair: &PairProperties) -> Stiffness {
+        Stiffness::normal(self.stiffness, self.damping(pair.effective_mass))
     }
 }
 

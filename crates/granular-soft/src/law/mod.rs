@@ -74,6 +74,35 @@ impl PairProperties {
     }
 }
 
+/// The springs and dashpots of a contact at one overlap, for the time-step check: the
+/// derivatives of the force with respect to the overlap and its rate, and the same for the
+/// tangential force with respect to the slip and its rate.
+///
+/// Rolling resistance of constant torque (type A) has no spring and adds nothing here.
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct Stiffness {
+    /// Normal stiffness k_n = ∂F_n/∂ξ.
+    pub normal: f64,
+    /// Normal dashpot γ_n = ∂F_n/∂ξ̇.
+    pub normal_damping: f64,
+    /// Tangential stiffness k_t (zero without a tangential spring).
+    pub tangential: f64,
+    /// Tangential dashpot γ_t.
+    pub tangential_damping: f64,
+}
+
+impl Stiffness {
+    /// A normal spring k_n and dashpot γ_n, no tangential part.
+    #[must_use]
+    pub fn normal(stiffness: f64, damping: f64) -> Self {
+        Self {
+            normal: stiffness,
+            normal_damping: damping,
+            ..Self::default()
+        }
+    }
+}
+
 /// A normal force law: a function of overlap ξ ≥ 0 and overlap rate ξ̇ (positive while the
 /// bodies approach).
 pub trait NormalLaw: Copy + core::fmt::Debug + Send + Sync + 'static {
@@ -89,6 +118,11 @@ pub trait NormalLaw: Copy + core::fmt::Debug + Send + Sync + 'static {
     /// a Hertz contact at zero speed).
     #[must_use]
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64>;
+
+    /// The normal spring and dashpot at overlap ξ ≥ 0 (∂F/∂ξ and ∂F/∂ξ̇), for the time-step
+    /// check. Required: a law that left it out would escape the check.
+    #[must_use]
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness;
 }
 
 /// The kinematics of one contact, as the engine measures it.
@@ -147,6 +181,12 @@ pub trait ContactForce<V: Vector, S: Spin>: Clone + core::fmt::Debug + Send + Sy
     #[must_use]
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64>;
 
+    /// Every spring and dashpot of the contact at overlap ξ ≥ 0, for the time-step check the
+    /// engine runs at each list rebuild. Required, with no default: a law that forgot its
+    /// tangential spring would be integrated with a step too large for it, silently.
+    #[must_use]
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness;
+
     /// The history as seen with the two bodies in the other order. The engine renumbers its
     /// particles in space now and then, and a pair's first body may become its second.
     /// Scalar or symmetric histories stay as they are; a history that holds a vector acting
@@ -178,6 +218,10 @@ impl<V: Vector, S: Spin, N: NormalLaw> ContactForce<V, S> for N {
     #[inline]
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64> {
         NormalLaw::contact_time(self, pair, speed)
+    }
+
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        NormalLaw::stiffness(self, overlap, pair)
     }
 
     #[inline]

@@ -2,7 +2,7 @@
 
 use granular_core::{Angular, ParameterError, Spinning, Vector, params};
 
-use super::{ContactForce, Kinematics, PairProperties, Response};
+use super::{ContactForce, Kinematics, PairProperties, Response, Stiffness};
 
 /// A contact law `L` of spinning bodies plus the constant directional torque of rolling
 /// resistance ("type A" of Ai, Chen, Rotter & Ooi, Powder Technol. 206, 269 (2011)):
@@ -92,6 +92,11 @@ impl<V: Vector, L: ContactForce<V, Spinning>> ContactForce<V, Spinning> for Roll
 
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64> {
         self.law.contact_time(pair, speed)
+    }
+
+    /// The springs of the wrapped law: the constant torque has none.
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        self.law.stiffness(overlap, pair)
     }
 
     #[inline]

@@ -2,7 +2,7 @@
 
 use granular_core::{ParameterError, Spinning, Vector, params};
 
-use super::{ContactForce, Kinematics, NormalLaw, PairProperties, Response};
+use super::{ContactForce, Kinematics, NormalLaw, PairProperties, Response, Stiffness};
 
 /// Stiffness of the tangential spring.
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -212,6 +212,15 @@ impl<V: Vector, N: NormalLaw> ContactForce<V, Spinning> for Frictional<N> {
 
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64> {
         self.normal.contact_time(pair, speed)
+    }
+
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        let t = &self.tangential;
+        Stiffness {
+            tangential: t.stiffness_at(overlap.max(0.0), pair),
+            tangential_damping: t.damping + t.damping_per_mass * pair.effective_mass,
+            ..self.normal.stiffness(overlap, pair)
+        }
     }
 
     #[inline]

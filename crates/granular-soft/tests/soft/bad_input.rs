@@ -80,14 +80,11 @@ fn too_large_a_step_is_refused() {
         .build()
         .unwrap_err();
     match e {
-        SoftError::TimeStepTooLarge {
-            dt,
-            contact_time,
-            limit,
-        } => {
+        SoftError::TimeStepTooLarge { dt, limit, what } => {
             assert!((dt - 0.02).abs() < 1e-15);
-            assert!((contact_time - core::f64::consts::PI * (0.5f64 / 1e3).sqrt()).abs() < 1e-12);
-            assert!((limit - contact_time / 5.0).abs() < 1e-15);
+            let contact_time = core::f64::consts::PI * (0.5f64 / 1e3).sqrt();
+            assert!((limit - contact_time / 5.0).abs() < 1e-15, "{limit}");
+            assert!(what.contains("particle 0"), "{what}");
         }
         other => panic!("{other}"),
     }

@@ -8,6 +8,7 @@ use granular_core::Spinning;
 use granular_scene::{Engine, Mass, ParticleInit, Scene};
 use granular_soft::law::{
     ContactForce, Kinematics, LinearSpringDashpot, LinearVariant, PairProperties, Response,
+    Stiffness,
 };
 use granular_soft::{SoftEngine, SoftError};
 
@@ -107,6 +108,14 @@ impl ContactForce<DVec3, Spinning> for PoisonedSpin {
             &self.normal,
             pair,
             speed,
+        )
+    }
+
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        <LinearSpringDashpot as ContactForce<DVec3, Spinning>>::stiffness(
+            &self.normal,
+            overlap,
+            pair,
         )
     }
 

@@ -16,4 +16,5 @@ mod parry_walls;
 mod resting_column;
 mod rolling_resistance;
 mod spatial_order;
+mod step_limits;
 mod viscoelastic_restitution;
