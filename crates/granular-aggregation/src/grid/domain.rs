@@ -9,6 +9,8 @@ use core::marker::PhantomData;
 
 use granular_core::Vector;
 
+use crate::error::AggregationError;
+
 /// A fine cell and the point's position inside the box, in fine-cell units.
 #[derive(Debug, Clone, Copy)]
 pub(crate) struct Located {
@@ -32,11 +34,22 @@ pub(crate) struct Domain<V> {
     pub periodic: [bool; 3],
     /// Levels of the occupancy pyramid above the fine cells.
     pub levels: usize,
+    /// Most levels the lateral period allows (substrate); a centred box has no such limit.
+    max_levels: usize,
     _dim: PhantomData<V>,
 }
 
 /// Smallest box: 16 fine cells per axis, two pyramid levels.
 const MIN_CELLS_LOG2: usize = 4;
+
+/// Pyramid levels a substrate box starts with (fewer if the period allows fewer): the box
+/// starts 16 fine cells tall and gains a level each time its height doubles, so the grids
+/// follow the deposit's height instead of spanning a cube of the period.
+const SUBSTRATE_START_LEVELS: usize = 2;
+
+/// Largest heap, in bytes, that the dense grids (the tile directory and the distance
+/// pyramid) may take: 4 GiB. A box that would need more is refused before it is allocated.
+pub(crate) const MAX_DENSE_BYTES: f64 = 4_294_967_296.0;
 
 impl<V: Vector> Domain<V> {
     /// A box centred on the origin, `2^MIN_CELLS_LOG2` fine cells of side `h` per axis.
@@ -55,13 +68,17 @@ impl<V: Vector> Domain<V> {
             offset,
             periodic: [false; 3],
             levels: MIN_CELLS_LOG2 - 2,
+            max_levels: usize::MAX,
             _dim: PhantomData,
         }
     }
 
     /// A box over a substrate: the lateral axes hold `lateral` cells of side `h` each (the
-    /// period), periodic; the last axis starts at zero and holds `2^levels · 4` cells.
-    pub fn substrate(h: f64, lateral: usize, levels: usize) -> Self {
+    /// period), periodic, and allow up to `max_levels` pyramid levels (each must divide the
+    /// period); the last axis starts at zero and holds `4 · 2^levels` cells, with
+    /// [`SUBSTRATE_START_LEVELS`] levels at first.
+    pub fn substrate(h: f64, lateral: usize, max_levels: usize) -> Self {
+        let levels = max_levels.min(SUBSTRATE_START_LEVELS);
         let mut cells = [1; 3];
         let mut periodic = [false; 3];
         for a in 0..V::DIM - 1 {
@@ -76,6 +93,7 @@ impl<V: Vector> Domain<V> {
             offset: [0; 3],
             periodic,
             levels,
+            max_levels,
             _dim: PhantomData,
         }
     }
@@ -133,8 +151,50 @@ impl<V: Vector> Domain<V> {
         shift
     }
 
-    /// Doubles the height of a substrate box (indices do not move).
+    /// Doubles the height of a substrate box (indices do not move), adding a pyramid level
+    /// while the period allows: the height stays `4 · 2^levels` cells, a multiple of the
+    /// coarsest cell.
     pub fn double_height(&mut self) {
         self.n[V::DIM - 1] *= 2;
+        if self.levels < self.max_levels {
+            self.levels += 1;
+        }
+    }
+
+    /// Heap bytes of the dense grids over this box: the directory of tiles of 8^d cells
+    /// (4 bytes a tile) and one byte per cell of every pyramid level. Computed in floating
+    /// point, so that a box far too large to address still gets a number.
+    pub fn dense_bytes(&self) -> f64 {
+        let mut tiles = 4.0;
+        for a in 0..V::DIM {
+            tiles *= self.n[a].div_ceil(8) as f64;
+        }
+        let pyramid: f64 = (1..=self.levels)
+            .map(|k| {
+                (0..V::DIM)
+                    .map(|a| (self.n[a] >> k) as f64)
+                    .product::<f64>()
+            })
+            .sum();
+        tiles + pyramid
+    }
+
+    /// Checks that the dense grids over this box fit [`MAX_DENSE_BYTES`].
+    ///
+    /// # Errors
+    /// [`AggregationError::TooLarge`] naming the bytes and the box.
+    pub fn fits(&self) -> Result<(), AggregationError> {
+        let bytes = self.dense_bytes();
+        if bytes <= MAX_DENSE_BYTES {
+            return Ok(());
+        }
+        Err(AggregationError::TooLarge {
+            what: format!(
+                "grids of {:?} fine cells of side {} need {bytes:.3e} bytes, more than the \
+                 {MAX_DENSE_BYTES:.3e} bytes allowed",
+                &self.n[..V::DIM],
+                self.h
+            ),
+        })
     }
 }

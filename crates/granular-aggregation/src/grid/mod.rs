@@ -11,3 +11,7 @@ pub(crate) use domain::{Domain, Located};
 pub(crate) use pyramid::{Metric, Pyramid};
 pub(crate) use sparse::EMPTY;
 pub(crate) use tiles::ContactGrid;
+
+/// Most particles (sites) whose lists are reserved up front; larger aggregates grow their
+/// lists as they grow, so that a huge count asked for is not allocated before it is grown.
+pub(crate) const RESERVE: usize = 1 << 24;

@@ -160,6 +160,22 @@ fn best_level<T: PartialOrd + Copy>(
     best
 }
 
+/// The occupied cells of the next coarser level, from those of a level (none if there is
+/// no level below).
+fn coarsened(cells: Option<&Vec<[usize; 3]>>) -> Vec<[usize; 3]> {
+    let mut top: Vec<[usize; 3]> = cells
+        .map(|cells| {
+            cells
+                .iter()
+                .map(|c| [c[0] / 2, c[1] / 2, c[2] / 2])
+                .collect()
+        })
+        .unwrap_or_default();
+    top.sort_unstable();
+    top.dedup();
+    top
+}
+
 fn level_dims<V: Vector>(domain: &Domain<V>, k: usize) -> [usize; 3] {
     let mut dims = [1; 3];
     for (a, d) in dims.iter_mut().enumerate().take(V::DIM) {
@@ -307,28 +323,21 @@ impl<V: Vector> Pyramid<V> {
                     .collect(),
             );
         }
-        let mut top: Vec<[usize; 3]> = occupied
-            .last()
-            .map(|cells| {
-                cells
-                    .iter()
-                    .map(|c| [c[0] / 2, c[1] / 2, c[2] / 2])
-                    .collect()
-            })
-            .unwrap_or_default();
-        top.sort_unstable();
-        top.dedup();
-        occupied.push(top);
+        occupied.push(coarsened(occupied.last()));
         self.levels = (1..=domain.levels)
             .map(|k| Level::new::<V>(level_dims(domain, k)))
             .collect();
         self.refill(&occupied);
     }
 
-    /// Follows a substrate domain whose height doubled: the last axis is the slowest index,
-    /// so the maps extend; values near the old top are recomputed.
+    /// Follows a substrate domain whose height doubled, and which may have gained a level:
+    /// every map is rebuilt from the occupied cells (a new top level's from those of the
+    /// old top).
     pub fn grow_height(&mut self, domain: &Domain<V>) {
-        let occupied: Vec<Vec<[usize; 3]>> = self.levels.iter().map(Level::occupied).collect();
+        let mut occupied: Vec<Vec<[usize; 3]>> = self.levels.iter().map(Level::occupied).collect();
+        if domain.levels > self.levels.len() {
+            occupied.push(coarsened(occupied.last()));
+        }
         self.levels = (1..=domain.levels)
             .map(|k| Level::new::<V>(level_dims(domain, k)))
             .collect();

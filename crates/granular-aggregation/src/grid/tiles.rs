@@ -48,7 +48,7 @@ impl<V: Vector> ContactGrid<V> {
             tiles: Tiles::new(domain),
             heads: Pool::new(Tiles::<V>::CELLS),
             map: Pool::new(Tiles::<V>::CELLS),
-            next: Vec::with_capacity(capacity),
+            next: Vec::with_capacity(capacity.min(super::RESERVE)),
         }
     }
 

@@ -24,7 +24,7 @@ use crate::Growth;
 use crate::cluster::{Cluster, Geometry, GrowthStats, NO_PARENT};
 use crate::error::{AggregationError, finite_origin, particle_count, sticking_probability};
 use crate::grid::sparse::{Pool, TILE_SHIFT, Tiles, wrap};
-use crate::grid::{Domain, EMPTY, Metric, Pyramid};
+use crate::grid::{Domain, EMPTY, Metric, Pyramid, RESERVE};
 use crate::launch::Launch;
 use crate::progress::{Progress, Reporter};
 use crate::space::Space;
@@ -176,7 +176,7 @@ impl<V: Space> Growth<V> for LatticeDla<V> {
     ) -> Result<Cluster<V>, AggregationError> {
         let mut rng = rng::stream(self.seed, member);
         let mut reporter = Reporter::new(self.progress_every, self.sites, progress);
-        let mut engine = SiteEngine::<V>::new(self);
+        let mut engine = SiteEngine::<V>::new(self)?;
         if self.substrate.is_none() {
             engine.occupy(V::Lattice::ZERO, NO_PARENT)?;
         }
@@ -246,7 +246,8 @@ struct SiteEngine<V: Space> {
 }
 
 impl<V: Space> SiteEngine<V> {
-    fn new(config: &LatticeDla<V>) -> Self {
+    /// The engine, its grids checked to fit before they are allocated.
+    fn new(config: &LatticeDla<V>) -> Result<Self, AggregationError> {
         let domain = match config.substrate {
             None => Domain::centred(1.0),
             Some(w) => {
@@ -258,14 +259,15 @@ impl<V: Space> SiteEngine<V> {
                 Domain::substrate(1.0, w, levels)
             }
         };
-        Self {
+        domain.fits()?;
+        Ok(Self {
             tiles: Tiles::new(&domain),
             index: Pool::new(Tiles::<V>::CELLS),
             near: Pool::new(Tiles::<V>::CELLS),
             pyramid: Pyramid::new(&domain, Metric::Chebyshev),
             domain,
-            sites: Vec::with_capacity(config.sites),
-            parents: Vec::with_capacity(config.sites),
+            sites: Vec::with_capacity(config.sites.min(RESERVE)),
+            parents: Vec::with_capacity(config.sites.min(RESERVE)),
             hits: HashMap::new(),
             needed_hits: config.hits,
             sticking: config.sticking,
@@ -279,7 +281,7 @@ impl<V: Space> SiteEngine<V> {
             hint: 1,
             stats: GrowthStats::default(),
             laws: exit::laws(V::DIM),
-        }
+        })
     }
 
     fn bytes(&self) -> usize {
@@ -454,12 +456,20 @@ impl<V: Space> SiteEngine<V> {
                     what: format!("an extent of {need} sites exceeds the lattice grids"),
                 });
             }
+            // The grown box is checked before any of its grids is allocated.
+            let mut grown = self.domain.clone();
+            let shift = if self.width.is_some() {
+                grown.double_height();
+                0
+            } else {
+                grown.double_centred()
+            };
+            grown.fits()?;
+            self.domain = grown;
             if self.width.is_some() {
-                self.domain.double_height();
                 self.tiles.grow_height(&self.domain);
                 self.pyramid.grow_height(&self.domain);
             } else {
-                let shift = self.domain.double_centred();
                 self.tiles.grow_centred(&self.domain, shift);
                 self.pyramid.grow_centred(&self.domain, shift);
             }

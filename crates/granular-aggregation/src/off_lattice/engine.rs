@@ -13,7 +13,7 @@ use rand::{Rng, RngExt};
 use crate::cluster::{GrowthStats, NO_PARENT};
 use crate::error::AggregationError;
 use crate::grid::tiles::{MAP_UNITS, map_clip, map_radius};
-use crate::grid::{ContactGrid, Domain, EMPTY, Located, Metric, Pyramid};
+use crate::grid::{ContactGrid, Domain, EMPTY, Located, Metric, Pyramid, RESERVE};
 use crate::launch::{Far, Geometry};
 use crate::near::{Near, NearRule, Obstacle, Outcome};
 use crate::progress::Reporter;
@@ -109,8 +109,8 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
             domain,
             cells,
             pyramid,
-            positions: Vec::with_capacity(capacity),
-            parents: Vec::with_capacity(capacity),
+            positions: Vec::with_capacity(capacity.min(RESERVE)),
+            parents: Vec::with_capacity(capacity.min(RESERVE)),
             block: Vec::with_capacity(64),
             block_cell: [0; 3],
             block_valid: false,
@@ -168,12 +168,20 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
                     what: format!("an extent of {need} needs more than {MAX_DIRECTORY} grid tiles"),
                 });
             }
+            // The grown box is checked before any of its grids is allocated.
+            let mut grown = self.domain.clone();
+            let shift = if self.substrate_axis_grows {
+                grown.double_height();
+                0
+            } else {
+                grown.double_centred()
+            };
+            grown.fits()?;
+            self.domain = grown;
             if self.substrate_axis_grows {
-                self.domain.double_height();
                 self.cells.grow_height(&self.domain);
                 self.pyramid.grow_height(&self.domain);
             } else {
-                let shift = self.domain.double_centred();
                 self.cells.grow_centred(&self.domain, shift);
                 self.pyramid.grow_centred(&self.domain, shift);
             }

@@ -271,11 +271,14 @@ impl<V: Space> OffLattice<V> {
             }
             Some(width) => {
                 let (lateral, levels, side) = substrate_cells(width, h);
+                let domain = Domain::substrate(side, lateral, levels);
+                // Refused before anything is allocated.
+                domain.fits()?;
                 let mut engine = Engine::new(
                     settings,
                     rule,
                     Substrate::new(contact, width),
-                    Domain::substrate(side, lateral, levels),
+                    domain,
                     self.particles,
                     true,
                 );
@@ -315,7 +318,9 @@ impl<V: Space> Growth<V> for OffLattice<V> {
 /// `width / lateral` ∈ [h, 2.4h), q ∈ {3, 4, 5}, so that every pyramid level divides the
 /// period and keeps at least three cells across it.
 fn substrate_cells(width: f64, h: f64) -> (usize, usize, f64) {
-    let most = (width / h).floor() as usize;
+    // Capped far beyond what the grids can hold (Domain::fits refuses it), so that the
+    // shifts below cannot overflow.
+    let most = ((width / h).floor() as usize).min(1 << 40);
     let mut levels = 0;
     while 3usize << (levels + 1) <= most {
         levels += 1;

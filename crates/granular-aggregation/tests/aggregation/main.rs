@@ -10,3 +10,4 @@ mod fractal_dimension;
 mod growth_variants;
 mod isotropy;
 mod lune_exit;
+mod substrate_memory;
