@@ -30,6 +30,13 @@ pub enum AggregationError {
         /// What is wrong, with the values.
         what: String,
     },
+    /// An iterative solve stopped short of its tolerance (its residual and iteration count
+    /// named); the growth it served is abandoned rather than continued on a wrong field.
+    #[error("not converged: {what}")]
+    NotConverged {
+        /// What did not converge, with the residual reached and the one asked for.
+        what: String,
+    },
     /// The cluster outgrew what the grids or the index types can address.
     #[error("cluster too large: {what}")]
     TooLarge {

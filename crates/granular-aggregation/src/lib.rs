@@ -11,8 +11,12 @@
 //!
 //! // One cluster of 5000 discs of radius 1: every particle touches its parent at 2a.
 //! let cluster = OffLattice::<DVec2>::new(5_000, 1.0)?.seed(1).grow()?;
-//! let rg = cluster.radius_of_gyration();
-//! assert!(rg > 10.0 && rg < 200.0);
+//! // Mass–radius scaling over growth order, R_g(N) ~ N^{1/D}: 2D DLA has D ≈ 1.71. One
+//! // cluster's two-point slope over a decade scatters by 0.06 (60 clusters measured), so
+//! // four of those: compact growth (D = 2) or a chain (D = 1) fails.
+//! let rg = cluster.gyration_radii(&[500, 5_000]);
+//! let d = 10f64.ln() / (rg[1] / rg[0]).ln();
+//! assert!((d - 1.71).abs() < 0.25, "D = {d}");
 //! let (i, j) = (4_999, cluster.parent(4_999).unwrap());
 //! assert!(((cluster.positions()[i] - cluster.positions()[j]).length() - 2.0).abs() < 1e-12);
 //!

@@ -4,16 +4,26 @@
 //! The potential solves ∇²u = 0 on the lattice with u = 0 on the aggregate and u = 1 on the
 //! sites beyond an outer circle of radius R_out. Since u = 0 on the aggregate, the field
 //! across the bond from an aggregate site to an empty neighbour is u at that neighbour, so
-//! an empty perimeter site grows with probability ∝ u^η. η = 1 has DLA's statistics
-//! (the growth probability is the walkers' harmonic measure), η = 0 is Eden growth (every
+//! an empty perimeter site grows with probability ∝ u^η. η = 0 is Eden growth (every
 //! perimeter site equally likely, no field needed), larger η grows sparser, down to D → 1.
 //!
+//! η = 1 is not lattice DLA step for step. u at a perimeter site is the chance that a
+//! lattice walk from it reaches the outer circle before the aggregate, which weights the
+//! site by its bonds to the aggregate; a DLA walker arriving from infinity instead joins
+//! the first perimeter site it visits, whatever its number of aggregate neighbours, and
+//! the Dirichlet circle at 2–2.2 R is not infinity. The two growth laws differ at the
+//! lattice scale and agree only asymptotically: the same fractal dimension
+//! (docs/validation.md measures both), not the same clusters.
+//!
 //! The Laplace equation is solved after every added site by conjugate gradients
-//! preconditioned with one multigrid V-cycle, started from the previous solution, until
-//! the largest residual |u_i − mean of its neighbours| is below the tolerance (default
-//! 10⁻⁵). The outer circle follows the aggregate at 2 to 2.2 times its radius (moved out
-//! as the aggregate grows; the grid doubles when the circle outgrows it), unless a fixed
-//! lattice radius is given.
+//! preconditioned with one multigrid V-cycle, started from the previous solution, to a
+//! relative tolerance: until the maximum-principle bound on the potential's error is below
+//! the tolerance times the mean perimeter potential (see
+//! [`DielectricBreakdown::tolerance`]), a bound that scales with the lattice. A solve that
+//! cannot get there is an error. The outer circle follows the aggregate at 2 to 2.2 times
+//! its radius (moved out as the aggregate grows; the grid doubles when the circle outgrows
+//! it; [`DielectricBreakdown::outer_ratio`] changes the ratio), unless a fixed lattice
+//! radius is given.
 
 mod multigrid;
 
@@ -28,11 +38,15 @@ use crate::progress::{Progress, Reporter};
 
 use multigrid::{FIXED, FREE, Multigrid};
 
-/// Outer-circle radius over aggregate radius when the lattice follows the aggregate.
-const OUTER_RATIO: f64 = 2.0;
+/// Default outer-circle radius over aggregate radius when the lattice follows the aggregate.
+pub const DEFAULT_OUTER_RATIO: f64 = 2.0;
 
-/// Default largest residual of the Laplace solve.
-pub const DEFAULT_TOLERANCE: f64 = 1e-5;
+/// Default relative tolerance of the Laplace solve: the bound on the potential's error,
+/// relative to the mean perimeter potential (see [`DielectricBreakdown::tolerance`]).
+pub const DEFAULT_TOLERANCE: f64 = 1e-2;
+
+/// Most conjugate-gradient iterations of one Laplace solve.
+pub const MAX_ITERATIONS: usize = 200;
 
 /// Dielectric breakdown growth of `sites` sites on the square lattice with exponent η.
 ///
@@ -51,6 +65,7 @@ pub struct DielectricBreakdown {
     eta: f64,
     seed: u64,
     tolerance: f64,
+    outer_ratio: f64,
     lattice_radius: Option<usize>,
     progress_every: usize,
 }
@@ -66,6 +81,7 @@ impl DielectricBreakdown {
             eta: params::non_negative("eta", eta)?,
             seed: 0,
             tolerance: DEFAULT_TOLERANCE,
+            outer_ratio: DEFAULT_OUTER_RATIO,
             lattice_radius: None,
             progress_every: usize::MAX,
         })
@@ -78,21 +94,47 @@ impl DielectricBreakdown {
         self
     }
 
-    /// Largest residual |u_i − mean of neighbours| at which a Laplace solve stops.
+    /// Relative tolerance of each Laplace solve (default [`DEFAULT_TOLERANCE`]): a solve
+    /// stops when the maximum-principle bound on the potential's error, ε·(R_out + 1)² with
+    /// ε the largest |u_i − mean of neighbours|, is below `tolerance` times the mean
+    /// potential of the perimeter sites. The bound scales with the lattice, so the growth
+    /// probabilities keep their accuracy as the aggregate grows: for η = 1 they are within
+    /// a total-variation distance tolerance/(1 − tolerance) of the exact lattice solution's.
+    /// A solve that cannot meet it within [`MAX_ITERATIONS`] iterations fails the growth
+    /// with [`AggregationError::NotConverged`].
     ///
     /// # Errors
-    /// A tolerance that is not finite and positive, or above 10⁻³.
+    /// A tolerance that is not finite and positive, or above 0.1.
     pub fn tolerance(mut self, tolerance: f64) -> Result<Self, AggregationError> {
         let t = params::positive("Laplace tolerance", tolerance)?;
-        if t > 1e-3 {
+        if t > 0.1 {
             return Err(ParameterError::OutOfRange {
                 name: "Laplace tolerance",
                 value: t,
-                range: "(0, 1e-3]",
+                range: "(0, 0.1]",
             }
             .into());
         }
         self.tolerance = t;
+        Ok(self)
+    }
+
+    /// Radius of the outer circle (u = 1 beyond) over the aggregate's radius, when the
+    /// lattice follows the aggregate (default [`DEFAULT_OUTER_RATIO`]; the circle moves
+    /// out to 1.1 times this ratio whenever the aggregate reaches the ratio).
+    ///
+    /// # Errors
+    /// A ratio that is not finite or outside [1.5, 16].
+    pub fn outer_ratio(mut self, ratio: f64) -> Result<Self, AggregationError> {
+        if !(ratio.is_finite() && (1.5..=16.0).contains(&ratio)) {
+            return Err(ParameterError::OutOfRange {
+                name: "outer-circle ratio",
+                value: ratio,
+                range: "[1.5, 16]",
+            }
+            .into());
+        }
+        self.outer_ratio = ratio;
         Ok(self)
     }
 
@@ -160,18 +202,17 @@ impl DielectricBreakdown {
                         ),
                     });
                 }
-            } else if field.extent + 2.0 > field.r_out / OUTER_RATIO {
-                // Keep the outer circle at OUTER_RATIO times the aggregate's radius, with
+            } else if field.extent + 2.0 > field.r_out / self.outer_ratio {
+                // Keep the outer circle at the ratio times the aggregate's radius, with
                 // 10 % slack so that it moves rarely.
-                let r_out = 1.1 * OUTER_RATIO * (field.extent + 2.0);
+                let r_out = 1.1 * self.outer_ratio * (field.extent + 2.0);
                 if 2.0 * r_out + 3.0 > field.m as f64 {
                     field = field.doubled();
                 }
                 field.set_outer_radius(r_out);
             }
             if self.eta != 0.0 {
-                let (cycles, _) = field.solve(self.tolerance);
-                stats.steps += cycles as u64;
+                stats.steps += field.solve(self.tolerance)? as u64;
             }
             let k = field.choose(self.eta, &mut weights, &mut rng);
             let point = field.perimeter[k];
@@ -205,6 +246,11 @@ impl Growth<DVec2> for DielectricBreakdown {
             stats,
         ))
     }
+}
+
+/// Mean potential over the perimeter points.
+fn mean_potential(perimeter: &[usize], u: &[f64]) -> f64 {
+    perimeter.iter().map(|&k| u[k]).sum::<f64>() / perimeter.len().max(1) as f64
 }
 
 /// The lattice, the potential and the aggregate.
@@ -316,10 +362,54 @@ impl Field {
         }
     }
 
-    fn solve(&mut self, tol: f64) -> (usize, f64) {
-        match &mut self.solver {
-            Some(solver) => solver.solve(&self.mask, &mut self.u, tol, 200),
-            None => (0, 0.0),
+    /// Solves the Laplace equation until the potential's error bound is below `tol` times
+    /// the mean perimeter potential; returns the iterations used.
+    ///
+    /// The bound is the discrete maximum principle: w(x) = (R'² − |x|²)/4 satisfies
+    /// 4w − Σ_neighbours w = 1 exactly on the square lattice and is non-negative wherever the
+    /// solve looks (R' = r_out + 1), so an iterate whose residual of 4u − Σu is at most ρ
+    /// differs from the solution by at most ρ·w ≤ ρR'²/4 = ε·R'², where ε is the solver's
+    /// largest |u_i − mean of neighbours|. With |δu| ≤ tol·ū at every perimeter site the
+    /// η = 1 growth probabilities u_i/Σu move by a total-variation distance of at most
+    /// tol/(1 − tol).
+    ///
+    /// # Errors
+    /// [`AggregationError::NotConverged`] when [`MAX_ITERATIONS`] iterations, or a
+    /// breakdown of conjugate gradients, leave the bound above the tolerance.
+    fn solve(&mut self, tol: f64) -> Result<usize, AggregationError> {
+        let Field {
+            solver,
+            mask,
+            u,
+            perimeter,
+            r_out,
+            sites,
+            ..
+        } = self;
+        let Some(solver) = solver else {
+            return Ok(0);
+        };
+        let reach2 = (*r_out + 1.0).powi(2);
+        let mut used = 0;
+        loop {
+            let target = tol * mean_potential(perimeter, u) / reach2;
+            let (iterations, worst) = solver.solve(mask, u, target, MAX_ITERATIONS - used);
+            used += iterations;
+            // The mean potential moved with the solution: check the bound against it.
+            let allowed = tol * mean_potential(perimeter, u) / reach2;
+            if worst <= allowed {
+                return Ok(used);
+            }
+            if worst >= target || used >= MAX_ITERATIONS {
+                return Err(AggregationError::NotConverged {
+                    what: format!(
+                        "the Laplace solve at {} sites stopped after {used} iterations with \
+                         residual {worst:e}, above the {allowed:e} that relative tolerance \
+                         {tol:e} needs on a lattice of outer radius {r_out}",
+                        sites.len()
+                    ),
+                });
+            }
         }
     }
 
@@ -407,25 +497,124 @@ mod tests {
         w.iter().map(|x| x / total).collect()
     }
 
+    /// Largest |u_i − mean of its four neighbours| over the free points, computed here
+    /// from the definition (not by the solver).
+    fn largest_residual(field: &Field) -> f64 {
+        let m = field.m;
+        (0..m * m)
+            .filter(|&k| field.mask[k] == multigrid::FREE)
+            .map(|k| {
+                let mean =
+                    0.25 * (field.u[k - 1] + field.u[k + 1] + field.u[k - m] + field.u[k + m]);
+                (field.u[k] - mean).abs()
+            })
+            .fold(0.0, f64::max)
+    }
+
     #[test]
-    fn default_tolerance_converges_the_growth_probabilities() {
-        // Aggregates of 400 sites; the next growth step's probabilities from a solve to the
-        // default tolerance against a solve to 10⁻¹¹: their total-variation distance is the
-        // chance that the looser solve picks another site. Asserted below 10⁻³.
-        for eta in [1.0, 2.0] {
+    fn relative_tolerance_bounds_the_potential_and_the_growth_probabilities() {
+        // Aggregates of 400 sites; the next step's field solved to the default relative
+        // tolerance and to 10⁻⁷. The maximum principle bounds each potential's error by
+        // ε·(R_out + 1)², ε its largest residual: the two potentials must lie within the
+        // sum of their bounds everywhere, and for η = 1 the growth probabilities within a
+        // total-variation distance tol/(1 − tol) plus the tight solve's share.
+        for (eta, linear) in [(1.0, true), (2.0, false)] {
             let model = DielectricBreakdown::new(400, eta).unwrap().seed(601);
             let field = model
                 .grow_field(0, &mut |_| {}, &mut GrowthStats::default())
                 .unwrap();
             let (mut loose, mut tight) = (field.clone(), field);
-            loose.solve(DEFAULT_TOLERANCE);
-            tight.solve(1e-11);
+            let tight_tol = 1e-7;
+            loose.solve(DEFAULT_TOLERANCE).unwrap();
+            tight.solve(tight_tol).unwrap();
+            let reach2 = (loose.r_out + 1.0).powi(2);
+            let bound = (largest_residual(&loose) + largest_residual(&tight)) * reach2;
+            let gap = loose
+                .u
+                .iter()
+                .zip(&tight.u)
+                .map(|(a, b)| (a - b).abs())
+                .fold(0.0, f64::max);
             let (p, q) = (probabilities(&loose, eta), probabilities(&tight, eta));
             let tv = 0.5 * p.iter().zip(&q).map(|(a, b)| (a - b).abs()).sum::<f64>();
+            let mean = mean_potential(&tight.perimeter, &tight.u);
             eprintln!(
-                "η = {eta}: total-variation distance at tolerance {DEFAULT_TOLERANCE:e}: {tv:.2e}"
+                "η = {eta}: |δu| = {gap:.2e} ≤ bound {bound:.2e} (mean perimeter u {mean:.3e}); \
+                 total-variation distance {tv:.2e} at tolerance {DEFAULT_TOLERANCE:e}"
             );
-            assert!(tv < 1e-3, "η = {eta}: {tv}");
+            assert!(
+                gap <= bound,
+                "η = {eta}: |δu| = {gap} above the bound {bound}"
+            );
+            if linear {
+                let t = DEFAULT_TOLERANCE + tight_tol;
+                assert!(tv <= t / (1.0 - t), "η = 1: {tv}");
+            }
+        }
+    }
+
+    /// The aggregate of `field` in a lattice whose outer circle has radius `r_out`, solved
+    /// to a relative tolerance of 10⁻⁸.
+    fn resolved(field: &Field, r_out: f64) -> Field {
+        let m = (2 * (r_out.ceil() as usize + 2)).next_power_of_two() + 1;
+        let mut wide = Field::new(m, r_out, true);
+        for (&site, &parent) in field.sites.iter().zip(&field.parents) {
+            wide.occupy(site, parent);
+        }
+        wide.solve(1e-8).unwrap();
+        wide
+    }
+
+    /// Total-variation distance between the η = 1 growth probabilities of two fields of
+    /// the same aggregate, perimeter sites matched by position.
+    fn distance(a: &Field, b: &Field) -> f64 {
+        let site = |f: &Field, k: usize| {
+            let c = (f.m / 2) as i64;
+            ((k % f.m) as i64 - c, (k / f.m) as i64 - c)
+        };
+        let pb: std::collections::HashMap<_, _> = b
+            .perimeter
+            .iter()
+            .map(|&k| site(b, k))
+            .zip(probabilities(b, 1.0))
+            .collect();
+        let pa = probabilities(a, 1.0);
+        0.5 * a
+            .perimeter
+            .iter()
+            .zip(&pa)
+            .map(|(&k, p)| (p - pb[&site(a, k)]).abs())
+            .sum::<f64>()
+    }
+
+    #[test]
+    fn outer_circle_bias_falls_as_its_radius_doubles() {
+        // The η = 1 growth probabilities of 400-site aggregates with the outer circle at
+        // 2.2, 4.4 and 8.8 aggregate radii (the growth's circle lies between 2 and 2.2). The
+        // circle's influence is a multipole correction falling as a power of R/R_out: each
+        // doubling must shrink the change, and the changes extrapolated geometrically give
+        // the bias of the default circle, which must stay within the total-variation budget
+        // of the default solve (1 %).
+        for seed in [611, 612] {
+            let model = DielectricBreakdown::new(400, 1.0).unwrap().seed(seed);
+            let field = model
+                .grow_field(0, &mut |_| {}, &mut GrowthStats::default())
+                .unwrap();
+            let r = field.extent + 2.0;
+            let fields: Vec<Field> = [2.2, 4.4, 8.8]
+                .iter()
+                .map(|k| resolved(&field, k * r))
+                .collect();
+            let near = distance(&fields[0], &fields[1]);
+            let far = distance(&fields[1], &fields[2]);
+            // Geometric extrapolation of the changes from their ratio.
+            let bias = near / (1.0 - (far / near).min(0.9));
+            eprintln!(
+                "seed {seed}: TV(2.2R, 4.4R) = {near:.4}, TV(4.4R, 8.8R) = {far:.4}; \
+                 bias of 2.2R ≈ {bias:.4}"
+            );
+            assert!(far < near, "doubling the circle must shrink its effect");
+            assert!(bias < DEFAULT_TOLERANCE, "outer circle bias {bias}");
         }
     }
 }

@@ -173,7 +173,10 @@ impl Multigrid {
     /// Solves 4u − Σu = 0 at the free points of `mask` (values at fixed points held), from
     /// the current `u`, by conjugate gradients preconditioned with one symmetric V-cycle,
     /// until the largest |u_i − mean of neighbours| is below `tol` or `max_iterations`
-    /// iterations ran. Returns the iterations used and the final residual.
+    /// iterations ran. Returns the iterations used and the final residual: the true
+    /// residual of the returned `u`, recomputed from it, since the residual conjugate
+    /// gradients update drifts below it at roundoff (a recurrence that reached `tol`
+    /// restarts from the true residual).
     pub fn solve(
         &mut self,
         mask: &[u8],
@@ -183,22 +186,38 @@ impl Multigrid {
     ) -> (usize, f64) {
         let m = self.levels[0].m;
         self.coarsen_masks(mask);
-        let mut worst = residual(m, &self.levels[0].colours, u, &self.zero, &mut self.r) * 0.25;
-        if worst < tol {
-            return (0, worst);
+        let mut iterations = 0;
+        loop {
+            let worst = residual(m, &self.levels[0].colours, u, &self.zero, &mut self.r) * 0.25;
+            if worst < tol || iterations >= max_iterations {
+                return (iterations, worst);
+            }
+            let run = self.iterate(u, tol, max_iterations - iterations);
+            if run == 0 {
+                // Conjugate gradients broke down at once: nothing more to gain.
+                return (iterations, worst);
+            }
+            iterations += run;
         }
+    }
+
+    /// Conjugate-gradient iterations from the residual in `r` until the updated residual's
+    /// largest |u_i − mean of neighbours| is below `tol`, `max` iterations ran, or the
+    /// iteration breaks down; returns the iterations run.
+    fn iterate(&mut self, u: &mut [f64], tol: f64, max: usize) -> usize {
+        let m = self.levels[0].m;
         self.precondition();
         self.p.copy_from_slice(&self.z);
         let mut rz = dot(&self.r, &self.z);
         let mut iterations = 0;
-        while worst >= tol && iterations < max_iterations {
+        while iterations < max {
             apply(m, &self.levels[0].colours, &self.p, &mut self.q);
             let pq = dot(&self.p, &self.q);
             if pq.partial_cmp(&0.0) != Some(core::cmp::Ordering::Greater) {
                 break;
             }
             let alpha = rz / pq;
-            worst = 0.0;
+            let mut worst = 0.0f64;
             for list in &self.levels[0].colours {
                 for &k in list {
                     let k = k as usize;
@@ -207,9 +226,8 @@ impl Multigrid {
                     worst = worst.max(self.r[k].abs());
                 }
             }
-            worst *= 0.25;
             iterations += 1;
-            if worst < tol {
+            if worst * 0.25 < tol {
                 break;
             }
             self.precondition();
@@ -220,7 +238,7 @@ impl Multigrid {
                 *pk = zk + beta * *pk;
             }
         }
-        (iterations, worst)
+        iterations
     }
 
     /// z = one symmetric V-cycle on A e = r from e = 0: the preconditioner.

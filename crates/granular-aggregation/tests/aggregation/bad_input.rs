@@ -70,6 +70,14 @@ fn eta_and_solver_tolerance_are_checked() {
             .tolerance(-1e-6)
             .is_err()
     );
+    for ratio in [1.0, 20.0, f64::NAN] {
+        let m = message(
+            DielectricBreakdown::new(10, 1.0)
+                .unwrap()
+                .outer_ratio(ratio),
+        );
+        assert!(m.contains("outer-circle ratio"), "{m}");
+    }
 }
 
 #[test]
@@ -154,4 +162,20 @@ fn rules_that_do_not_exist_are_refused() {
         );
         assert!(m.contains("kill-ring factor"), "{m}");
     }
+}
+
+#[test]
+fn laplace_solves_that_do_not_converge_are_errors() {
+    // A tolerance far below roundoff cannot be met: the growth must say so (naming the
+    // residual reached), not go on with an unconverged field.
+    let r = DielectricBreakdown::new(30, 1.0)
+        .unwrap()
+        .tolerance(1e-30)
+        .unwrap()
+        .seed(7)
+        .grow();
+    let e = r.expect_err("an unconverged solve must be an error");
+    assert!(matches!(e, AggregationError::NotConverged { .. }), "{e}");
+    let m = e.to_string();
+    assert!(m.contains("residual") && m.contains("1e-30"), "{m}");
 }
