@@ -21,8 +21,7 @@ pub enum TangentialStiffness {
 ///
 /// The history is the elastic force itself, kept in the contact plane: each step it is
 /// projected on the current tangent plane and rescaled to its former length, so it turns with
-/// the contact instead of shrinking (the rescaling is skipped when it would change the length
-/// by less than 5·10⁻⁷). Growing the force incrementally (rather than as k_t(ξ)
+/// the contact instead of shrinking. Growing the force incrementally (rather than as k_t(ξ)
 /// times a stored displacement) means a stiffening Mindlin spring does not create energy.
 ///
 /// Sliding starts when the trial force exceeds μ_s f_n; the force is then held at μ_d f_n, and
@@ -152,18 +151,20 @@ impl<V: Vector, N: NormalLaw> ContactForce<V, Spinning> for Frictional<N> {
         let t = &self.tangential;
         let fn_ = self.normal.normal_force(c.overlap, c.rate, &c.pair);
         let n = c.normal;
-        // Turn the stored force into the current tangent plane, keeping its length. Per step
-        // the normal turns little: when the part along n is below 10⁻³ of the force (the
-        // projection then shortens it by less than 5·10⁻⁷) the projection alone is kept,
-        // which spares a square root and a division in the hot loop.
+        // Turn the stored force into the current tangent plane, keeping its length: project,
+        // then rescale. The rescale is never skipped: a projection alone shortens the force by
+        // δθ²/2 per step, ≈ π δθ per rotation of a rolling contact. The factor is applied as
+        // 1 + u, u = √(1 + w) − 1 = w/(1 + √(1 + w)), w = along²/kept: a rounded factor
+        // √(old/kept) would carry the same rounding error step after step at a steady turn
+        // (1 + δθ²/2 on the grid of doubles near 1), a bias of up to 10⁻¹⁶ per step.
         let mut spring = h.spring;
         let along = spring.dot(n);
         spring -= n * along;
-        let kept = spring.length_squared();
-        if along * along > 1e-6 * kept {
-            let old = kept + along * along;
+        if along != 0.0 {
+            let kept = spring.length_squared();
             spring = if kept > 0.0 {
-                spring * (old / kept).sqrt()
+                let w = along * along / kept;
+                spring + spring * (w / (1.0 + (1.0 + w).sqrt()))
             } else {
                 V::ZERO
             };

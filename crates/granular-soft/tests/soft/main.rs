@@ -17,4 +17,5 @@ mod resting_column;
 mod rolling_resistance;
 mod spatial_order;
 mod step_limits;
+mod turning_contact;
 mod viscoelastic_restitution;
