@@ -185,6 +185,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             .map(|w| granular_scene::Wall::motion(w).max_speed())
             .fold(0.0, f64::max);
         let n = p.len();
+        crate::error::fits_u32(n, "particles")?;
         let zero_w = S::store_omega::<V>(V::Angular::default());
         let uniform = uniform(p.radii(), p.inv_masses());
         let mut engine = SoftEngine {
@@ -538,7 +539,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             self.list.skin(),
             t,
             renumbered,
-        );
+        )?;
         self.check_step(t)
     }
 

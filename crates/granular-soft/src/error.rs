@@ -57,6 +57,16 @@ pub enum SoftError {
         /// Largest contact distance plus the skin.
         cutoff: f64,
     },
+    /// More particles or list entries than the engine's 32-bit indices can number.
+    #[error("{count} {what} exceed the {limit} that 32-bit indices can number")]
+    TooMany {
+        /// What was counted ("particles", "Verlet-list entries", "wall-list entries").
+        what: &'static str,
+        /// How many there are.
+        count: usize,
+        /// The most there may be, u32::MAX.
+        limit: usize,
+    },
     /// `advance_to` a time in the past or not finite.
     #[error(transparent)]
     BackwardsInTime(#[from] BackwardsInTime),
@@ -72,4 +82,29 @@ pub enum SoftError {
         /// When.
         time: f64,
     },
+}
+
+/// Refuses `count` items numbered by u32 indices (and counted by u32 offsets) beyond u32::MAX.
+pub(crate) fn fits_u32(count: usize, what: &'static str) -> Result<(), SoftError> {
+    let limit = u32::MAX as usize;
+    if count > limit {
+        Err(SoftError::TooMany { what, count, limit })
+    } else {
+        Ok(())
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn counts_beyond_u32_are_refused_by_name() {
+        let limit = u32::MAX as usize;
+        assert!(fits_u32(limit, "particles").is_ok());
+        let e = fits_u32(limit + 1, "Verlet-list entries").unwrap_err();
+        assert!(matches!(e, SoftError::TooMany { count, .. } if count == limit + 1));
+        let msg = e.to_string();
+        assert!(msg.contains("4294967296 Verlet-list entries"), "{msg}");
+    }
 }

@@ -370,6 +370,8 @@ impl<V: Vector, H: Copy + Default> VerletList<V, H> {
                 }
             }
         }
+        // Rows, partners and near entries are numbered by u32.
+        crate::error::fits_u32(self.pairs.len(), "Verlet-list entries")?;
         core::mem::swap(&mut self.start, &mut self.old_start);
         core::mem::swap(&mut self.partner, &mut self.old_partner);
         core::mem::swap(&mut self.history, &mut self.old_history);

@@ -78,7 +78,7 @@ impl<V: ParryVector, H: Copy + Default> WallLists<V, H> {
 
     /// Lists the particles within `skin` of each surface, carrying the history of those
     /// that stay; `renumbered` (new index → index at the previous build) says how the
-    /// particles were reordered since.
+    /// particles were reordered since. Refuses more entries than u32 offsets can count.
     pub(crate) fn build(
         &mut self,
         surfaces: &[(Surface<V>, usize)],
@@ -87,7 +87,7 @@ impl<V: ParryVector, H: Copy + Default> WallLists<V, H> {
         skin: f64,
         t: f64,
         renumbered: Option<&[u32]>,
-    ) {
+    ) -> Result<(), crate::error::SoftError> {
         core::mem::swap(&mut self.start, &mut self.old_start);
         core::mem::swap(&mut self.particle, &mut self.old_particle);
         core::mem::swap(&mut self.history, &mut self.old_history);
@@ -124,8 +124,10 @@ impl<V: ParryVector, H: Copy + Default> WallLists<V, H> {
                     );
                 }
             }
+            crate::error::fits_u32(self.particle.len(), "wall-list entries")?;
             self.start.push(self.particle.len() as u32);
             self.offsets.push(s.offset(t));
         }
+        Ok(())
     }
 }
