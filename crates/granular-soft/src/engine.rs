@@ -601,7 +601,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     /// of length `pending` if its correction was deferred. On success the correction of this
     /// step is left to the caller (the next step, or [`finish`](Self::finish)).
     fn step(&mut self, dt: f64, pending: Option<f64>) -> Result<(), SoftError> {
-        let t = self.time + dt;
+        // The time of the state the forces are evaluated at: walls, images and the checks
+        // are placed there.
+        let t = self.time + I::EVALUATION_TIME * dt;
         {
             let (integrator, mut state) = self.parts();
             match pending {

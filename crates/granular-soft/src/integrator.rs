@@ -83,6 +83,12 @@ pub trait Integrator<V: Vector, S: Spin>: Clone + core::fmt::Debug + Send {
     const NAME: &'static str;
     /// Global order of accuracy for smooth forces.
     const ORDER: u32;
+    /// Where in the step [t, t + dt] the state the forces are evaluated at lies, as a
+    /// fraction of dt: 1 when [`predict`](Self::predict) moves the state to the step's end
+    /// (velocity Verlet, Gear), 0 when the forces are taken at the state at its start
+    /// (symplectic Euler). The engine places walls and Lees–Edwards images at that time, so
+    /// that the forces see one consistent instant.
+    const EVALUATION_TIME: f64;
 
     /// Sets up per-particle storage, given the forces at the initial state.
     fn init(&mut self, state: &mut State<'_, V, S>, dt: f64);
@@ -198,6 +204,7 @@ impl<V: Vector, S: Spin> VelocityVerlet<V, S> {
 impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
     const NAME: &'static str = "velocity Verlet";
     const ORDER: u32 = 2;
+    const EVALUATION_TIME: f64 = 1.0;
 
     fn init(&mut self, s: &mut State<'_, V, S>, _dt: f64) {
         self.half = s.velocities.to_vec();
@@ -248,14 +255,16 @@ impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
     }
 }
 
-/// Symplectic (semi-implicit) Euler: forces at (x, v), then v ← v + a dt, x ← x + v dt.
-/// First order, but symplectic: for comparison.
+/// Symplectic (semi-implicit) Euler: forces at (x_n, v_n), with walls and Lees–Edwards images
+/// at t_n, then v ← v + a dt, x ← x + v dt. First order, but symplectic: for comparison.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct SymplecticEuler;
 
 impl<V: Vector, S: Spin> Integrator<V, S> for SymplecticEuler {
     const NAME: &'static str = "symplectic Euler";
     const ORDER: u32 = 1;
+    // The forces of the step are those of (x_n, v_n) at t_n.
+    const EVALUATION_TIME: f64 = 0.0;
 
     fn init(&mut self, _state: &mut State<'_, V, S>, _dt: f64) {}
 
@@ -331,6 +340,7 @@ const GEAR1: [f64; 5] = [251.0 / 720.0, 1.0, 11.0 / 12.0, 1.0 / 3.0, 1.0 / 24.0]
 impl<V: Vector, S: Spin> Integrator<V, S> for Gear5<V, S> {
     const NAME: &'static str = "Gear 5th order";
     const ORDER: u32 = 5;
+    const EVALUATION_TIME: f64 = 1.0;
 
     fn init(&mut self, s: &mut State<'_, V, S>, dt: f64) {
         let n = s.positions.len();

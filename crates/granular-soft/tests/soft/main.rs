@@ -8,6 +8,7 @@ mod contact_stress;
 mod energy_conservation;
 mod extreme_overlap;
 mod failed_steps;
+mod integrator_order;
 mod linear_restitution;
 mod monodisperse;
 mod moving_wall;
