@@ -185,6 +185,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             .map(|w| granular_scene::Wall::motion(w).max_speed())
             .fold(0.0, f64::max);
         let n = p.len();
+        crate::error::fits_u32(n, "particles")?;
         let zero_w = S::store_omega::<V>(V::Angular::default());
         let uniform = uniform(p.radii(), p.inv_masses());
         let mut engine = SoftEngine {
@@ -538,7 +539,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             self.list.skin(),
             t,
             renumbered,
-        );
+        )?;
         self.check_step(t)
     }
 
@@ -600,7 +601,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     /// of length `pending` if its correction was deferred. On success the correction of this
     /// step is left to the caller (the next step, or [`finish`](Self::finish)).
     fn step(&mut self, dt: f64, pending: Option<f64>) -> Result<(), SoftError> {
-        let t = self.time + dt;
+        // The time of the state the forces are evaluated at: walls, images and the checks
+        // are placed there.
+        let t = self.time + I::EVALUATION_TIME * dt;
         {
             let (integrator, mut state) = self.parts();
             match pending {
