@@ -91,7 +91,8 @@ fn settling_table() {
         let settings = Settings::new(0.01)
             .tolerance(tol)
             .max_iterations(5000)
-            .position_correction(5e-7 * a_min);
+            .position_correction(5e-7 * a_min)
+            .accept_unconverged(true);
         let mut engine = settling(settings);
         let steps = 800;
         let (cpu, wall) = (on_cpu(), Instant::now());
@@ -136,7 +137,12 @@ fn benches(c: &mut Criterion) {
     for &tol in &tolerances {
         let mut engine = start_state.clone();
         engine
-            .set_settings(Settings::new(0.01).tolerance(tol).max_iterations(2000))
+            .set_settings(
+                Settings::new(0.01)
+                    .tolerance(tol)
+                    .max_iterations(2000)
+                    .accept_unconverged(true),
+            )
             .expect("settings");
         // Three steps, timed by hand for the table.
         let mut timed = engine.clone();

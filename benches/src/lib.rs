@@ -89,7 +89,8 @@ pub fn hexagonal_pile(
         .build()?;
     let settings = Settings::new(0.01)
         .tolerance(tolerance)
-        .max_iterations(2000);
+        .max_iterations(2000)
+        .accept_unconverged(true);
     Ok(ContactDynamics::new(
         scene,
         Frictional::constant(0.0, 0.5)?,

@@ -1,12 +1,13 @@
 //! Candidate contacts of a step: sphere–sphere pairs found with a cell grid, sphere–wall
 //! contacts through the scene's walls.
 
-use granular_core::{CellGrid, Spin, Vector};
+use granular_core::{Spin, Vector};
 use granular_scene::wall::{ParryVector, SceneWall, Wall, WallKind};
 use granular_scene::{Particles, Scene};
 
 use crate::error::ContactError;
 use crate::graph::{ContactState, Local};
+use crate::grid::pair_grid;
 use crate::local::Delassus;
 
 /// What particle i touches.
@@ -216,21 +217,7 @@ fn detect_pairs<V: ParryVector, S: Spin>(
     let radii = p.radii();
     let a_max = radii.iter().copied().fold(0.0, f64::max);
     let reach = 2.0 * a_max + alert;
-    let boundaries = scene.boundaries();
-    let (lo, hi, periodic) = match boundaries.domain {
-        Some((lo, hi)) if boundaries.any_periodic() => (lo, hi, boundaries.periodic),
-        _ => {
-            let lo = pos.iter().copied().fold(pos[0], V::min) - V::splat(reach);
-            let hi = pos.iter().copied().fold(pos[0], V::max) + V::splat(reach);
-            (lo, hi, [false; 3])
-        }
-    };
-    // Cells no smaller than the reach, and not many more than particles.
-    let extent = hi - lo;
-    let volume: f64 = (0..V::DIM).map(|a| extent.get(a)).product();
-    let side = reach.max((volume / (4.0 * n as f64)).powf(1.0 / V::DIM as f64));
-    let mut grid = CellGrid::new(lo, hi, side, periodic)?;
-    grid.rebuild(pos);
+    let grid = pair_grid(pos, reach, scene.boundaries())?;
     let inv_mass = p.inv_masses();
     grid.for_each_pair_within(reach, pos, |i, j, d, d2| {
         let distance = d2.sqrt();
@@ -263,24 +250,28 @@ fn detect_pairs<V: ParryVector, S: Spin>(
     Ok(())
 }
 
-/// Recomputes every contact's gap at time `t` (after the positions moved); returns the
-/// largest overlap, 0 if none.
+/// Recomputes every contact's gap at time `t` for the particles at `positions` (after they
+/// moved); returns the largest overlap, 0 if none.
 pub(crate) fn end_gaps<V: ParryVector, S: Spin>(
     contacts: &mut [Contact<V>],
     scene: &Scene<V, S>,
+    positions: &[V],
     t: f64,
 ) -> f64 {
-    let p = scene.particles();
-    let (pos, radii) = (p.positions(), p.radii());
+    let radii = scene.particles().radii();
     let boundaries = scene.boundaries();
     let mut penetration: f64 = 0.0;
     for c in contacts {
         c.gap = match c.partner {
             Partner::Particle(j) => {
-                boundaries.separation(pos[c.i], pos[j], t).length() - radii[c.i] - radii[j]
+                boundaries
+                    .separation(positions[c.i], positions[j], t)
+                    .length()
+                    - radii[c.i]
+                    - radii[j]
             }
             Partner::Wall { wall, face } => {
-                wall_gap(&scene.walls()[wall], face, pos[c.i], radii[c.i], t)
+                wall_gap(&scene.walls()[wall], face, positions[c.i], radii[c.i], t)
             }
         };
         penetration = penetration.max(-c.gap);

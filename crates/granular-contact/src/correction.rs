@@ -43,14 +43,18 @@ impl<V: ParryVector> PositionProjection<V> {
         }
     }
 
-    /// Moves the particles of `scene` so that no candidate contact overlaps by more than
+    /// Moves the particles of `scene`, at `position` (their end-of-step positions, with
+    /// `velocity` for the periodic wrap), so that no candidate contact overlaps by more than
     /// `depth` (linearised), in at most `max_sweeps` Gauss–Seidel sweeps; returns the sweeps
     /// done (0 when no contact overlaps by more than `depth`). `contacts` carry the gaps at
     /// the end of the step, time `t`.
+    #[allow(clippy::too_many_arguments)]
     pub(crate) fn apply<S: Spin>(
         &mut self,
         contacts: &[Contact<V>],
-        scene: &mut Scene<V, S>,
+        scene: &Scene<V, S>,
+        position: &mut [V],
+        velocity: &mut [V],
         inv_mass: &[f64],
         t: f64,
         depth: f64,
@@ -61,8 +65,8 @@ impl<V: ParryVector> PositionProjection<V> {
         }
         self.rows.clear();
         let boundaries = *scene.boundaries();
-        let p = scene.particles();
-        let (pos, radii) = (p.positions(), p.radii());
+        let radii = scene.particles().radii();
+        let pos = &*position;
         for c in contacts {
             let (j, normal) = match c.partner {
                 Partner::Particle(j) => {
@@ -113,8 +117,6 @@ impl<V: ParryVector> PositionProjection<V> {
                 break;
             }
         }
-        let particles = scene.particles_mut();
-        let (position, velocity) = particles.kinematics_mut();
         for ((q, v), &s) in position
             .iter_mut()
             .zip(velocity.iter_mut())

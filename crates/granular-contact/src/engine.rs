@@ -1,6 +1,5 @@
 //! The contact-dynamics engine: Moreau–Jean θ-stepping with a Gauss–Seidel contact solve.
 
-use granular_core::rand::seq::SliceRandom;
 use granular_core::{Angular, Spin, Vector, Xoshiro256PlusPlus, rng};
 use granular_scene::wall::{ParryVector, Wall};
 use granular_scene::{BackwardsInTime, Engine, Scene};
@@ -8,13 +7,12 @@ use granular_scene::{BackwardsInTime, Engine, Scene};
 use crate::contact::{Contact, MAX_PARTICLES, Partner, detect, end_gaps};
 use crate::correction::PositionProjection;
 use crate::error::ContactError;
-use crate::graph::{CoulombCone, Local};
+use crate::graph::CoulombCone;
 use crate::law::ContactLaw;
-use crate::report::{AdvanceReport, StepReport};
+use crate::report::{AdvanceReport, StepReport, Totals};
 use crate::settings::Settings;
-use crate::solver::{
-    Bodies, classify, needed_squared, predicted_penetration, residual, sweep, warm_start,
-};
+use crate::shift::{Shift, prepare};
+use crate::solver::{Bodies, Outcome, Stopping, classify, gauss_seidel, warm_start};
 
 /// Non-smooth contact dynamics of a scene of rigid disks (2D) or spheres (3D).
 ///
@@ -45,12 +43,42 @@ pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     inv_inertia: Vec<S::InvInertia>,
     contacts: Vec<Contact<V>>,
     warm: Vec<(u64, V)>,
-    start_velocity: Vec<V>,
+    warm_step: f64,
+    rng: Option<Xoshiro256PlusPlus>,
+    last: StepReport,
+    totals: Totals,
+    // Scratch of a step.
+    trial: Trial<V, S>,
+    wall_velocity: Vec<(V, V)>,
     start_normal: Vec<f64>,
     order: Vec<usize>,
-    rng: Option<Xoshiro256PlusPlus>,
     projection: PositionProjection<V>,
+}
+
+/// What a step computes before it is accepted: the candidate contacts and the particles'
+/// new velocities, spins and positions.
+#[derive(Debug, Clone)]
+struct Trial<V: Vector, S: Spin> {
+    contacts: Vec<Contact<V>>,
+    velocity: Vec<V>,
+    omega: Vec<S::Omega<V>>,
+    position: Vec<V>,
+}
+
+/// The engine's state between steps, kept by `advance_to` to undo the steps it took before
+/// one failed.
+#[derive(Debug, Clone)]
+struct Saved<V: Vector, S: Spin> {
+    positions: Vec<V>,
+    velocities: Vec<V>,
+    omegas: Vec<S::Omega<V>>,
+    contacts: Vec<Contact<V>>,
+    warm: Vec<(u64, V)>,
+    warm_step: f64,
+    rng: Option<Xoshiro256PlusPlus>,
+    time: f64,
     last: StepReport,
+    totals: Totals,
 }
 
 impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
@@ -69,7 +97,8 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         if p.len() >= MAX_PARTICLES {
             return Err(ContactError::Unsupported("2^31 particles or more"));
         }
-        check_finite(&scene)?;
+        let p = scene.particles();
+        check_finite::<V, S>(p.positions(), p.velocities(), p.omegas())?;
         let a_min = p.radii().iter().copied().fold(f64::INFINITY, f64::min);
         let a_min = if a_min.is_finite() { a_min } else { 1.0 };
         let alert = settings.alert_distance.unwrap_or(0.1 * a_min);
@@ -92,12 +121,20 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             inv_inertia,
             contacts: Vec::new(),
             warm: Vec::new(),
-            start_velocity: Vec::new(),
+            warm_step: settings.step,
+            rng,
+            last: StepReport::default(),
+            totals: Totals::default(),
+            trial: Trial {
+                contacts: Vec::new(),
+                velocity: Vec::new(),
+                omega: Vec::new(),
+                position: Vec::new(),
+            },
+            wall_velocity: Vec::new(),
             start_normal: Vec::new(),
             order: Vec::new(),
-            rng,
             projection: PositionProjection::new(),
-            last: StepReport::default(),
         })
     }
 
@@ -154,6 +191,12 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.last
     }
 
+    /// Steps, sweeps and accepted unconverged steps since the engine was built.
+    #[must_use]
+    pub fn totals(&self) -> Totals {
+        self.totals
+    }
+
     /// The scene, given back.
     #[must_use]
     pub fn into_scene(self) -> Scene<V, S> {
@@ -161,219 +204,160 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
     }
 
     /// Advances by one step of length `h` (the settings' step, or shorter to end exactly on a
-    /// requested time).
+    /// requested time). Everything is computed into the trial buffers; the engine's state
+    /// changes only once the step has succeeded, so an error leaves it as it was.
     fn step_by(&mut self, h: f64) -> Result<StepReport, ContactError> {
         let theta = self.settings.theta;
         let (t0, t1) = (self.time, self.time + h);
-        let gravity = self.scene.gravity();
-        // Bodies closing faster than the alert distance per step would be missed: widen it
-        // to what the fastest pair can close in this step.
-        let speed = self
-            .scene
-            .particles()
-            .velocities()
-            .iter()
-            .map(|v| v.length())
-            .fold(0.0, f64::max)
-            + gravity.map_or(0.0, |g| g.length() * h)
-            + self
-                .scene
-                .walls()
-                .iter()
-                .map(|w| w.motion().max_speed())
-                .fold(0.0, f64::max);
-        let alert = self.alert.max(2.5 * speed * h);
-        detect(&self.scene, alert, t0, &mut self.contacts)?;
-        let wall_velocity: Vec<(V, V)> = self
-            .scene
-            .walls()
-            .iter()
-            .map(|w| (w.motion().velocity(t0), w.motion().velocity(t1)))
-            .collect();
-        let particles = self.scene.particles_mut();
-        self.start_velocity.clear();
-        self.start_velocity
-            .extend_from_slice(particles.velocities());
-        let (velocity, omega) = particles.velocities_and_omegas_mut();
+        let alert = self.alert.max(2.5 * self.fastest_closing(h) * h);
+        let Trial {
+            contacts,
+            velocity,
+            omega,
+            position,
+        } = &mut self.trial;
+        detect(&self.scene, alert, t0, contacts)?;
+        let p = self.scene.particles();
+        velocity.clear();
+        velocity.extend_from_slice(p.velocities());
+        omega.clear();
+        omega.extend_from_slice(p.omegas());
         let mut bodies = Bodies::<V, S> {
             velocity,
             omega,
             inv_mass: &self.inv_mass,
             inv_inertia: &self.inv_inertia,
         };
-
-        // Approach velocities at t_k, then the free velocities.
-        let start_normal = &mut self.start_normal;
-        start_normal.clear();
-        for c in &mut self.contacts {
-            if let Partner::Wall { wall, .. } = c.partner {
-                c.wall_velocity = wall_velocity[wall].0;
-            }
-            start_normal.push(bodies.contact_velocity::<L>(c).dot(c.normal));
-        }
-        if let Some(g) = gravity {
-            for (v, &m) in bodies.velocity.iter_mut().zip(&self.inv_mass) {
-                if m > 0.0 {
-                    *v += g * h;
-                }
-            }
-        }
-        for (c, &u_k) in self.contacts.iter_mut().zip(start_normal.iter()) {
-            if let Partner::Wall { wall, .. } = c.partner {
-                c.wall_velocity = wall_velocity[wall].1;
-            }
-            c.bias = 0.0;
-            let free = bodies.local_velocity::<L>(c);
-            let predicted = c.gap + h * ((1.0 - theta) * u_k + theta * free.normal);
-            c.active = predicted <= 0.0;
-            c.bias = if c.active {
-                // Newton: U_{k+1} + e U_k ≥ 0 for an approach U_k < 0 ...
-                let approach = (-u_k).max(0.0);
-                let newton = -self.law.restitution(approach) * approach;
-                // ... and an overlap beyond the tolerance, left by an earlier inexact solve,
-                // is closed in this step.
-                if c.gap < -self.overlap_tolerance {
-                    newton.min(c.gap / h)
-                } else {
-                    newton
-                }
-            } else {
-                // Keep g_{k+1} = g_k + h((1 − θ)U_k + θ U_{k+1}) ≥ 0.
-                ((1.0 - theta) * u_k + c.gap / h) / theta
-            };
-            c.free = Local {
-                normal: free.normal + c.bias,
-                tangent: free.tangent,
-            };
-        }
-
+        let shift = Shift {
+            h,
+            theta,
+            overlap_tolerance: self.overlap_tolerance,
+        };
+        self.wall_velocity.clear();
+        self.wall_velocity.extend(
+            self.scene
+                .walls()
+                .iter()
+                .map(|w| (w.motion().velocity(t0), w.motion().velocity(t1))),
+        );
+        prepare::<V, S, L>(
+            contacts,
+            &self.law,
+            shift,
+            &self.wall_velocity,
+            self.scene.gravity(),
+            &mut self.start_normal,
+            &mut bodies,
+        );
         if self.settings.warm_start {
-            warm_start::<V, S, L>(&mut self.contacts, &self.warm, self.cone, &mut bodies);
+            let scale = h / self.warm_step;
+            warm_start::<V, S, L>(contacts, &self.warm, scale, self.cone, &mut bodies);
         }
-
-        // Gauss–Seidel.
         self.order.clear();
-        self.order.extend(0..self.contacts.len());
-        let tolerance = self.settings.tolerance;
-        // The exact residual costs a pass over the contacts; it is evaluated only once the
-        // sweep's own change of impulse, |Δr|/scale, says the solve may have converged (a
-        // sweep that changes nothing has solved every local problem, hence the global one).
-        let free_scale = self.contacts.iter().map(needed_squared).sum::<f64>();
-        let depth = self.settings.penetration_tolerance.unwrap_or(f64::INFINITY);
-        let mut iterations = 0;
-        let mut res = f64::INFINITY;
-        let mut penetration = 0.0;
-        while iterations < self.settings.max_iterations {
-            if let Some(rng) = &mut self.rng {
-                self.order.shuffle(rng);
-            }
-            let (change, impulse) = sweep::<V, S, L>(
-                &mut self.contacts,
-                &self.order,
-                self.cone,
-                self.settings.relaxation,
-                &mut bodies,
-            );
-            iterations += 1;
-            let scale = impulse.max(free_scale).sqrt();
-            let moved = if scale > 0.0 {
-                change.sqrt() / scale
-            } else {
-                change.sqrt()
-            };
-            if moved <= tolerance
-                || iterations == self.settings.max_iterations
-                || !moved.is_finite()
-            {
-                res = residual::<V, S, L>(&self.contacts, self.cone, &bodies);
-                if !res.is_finite() {
-                    return Err(ContactError::Diverged {
-                        time: t1,
-                        residual: res,
-                    });
-                }
-                if res <= tolerance {
-                    if depth.is_finite() {
-                        penetration = predicted_penetration::<V, S, L>(
-                            &self.contacts,
-                            &self.start_normal,
-                            h,
-                            theta,
-                            &bodies,
-                        );
-                    }
-                    if penetration <= depth {
-                        break;
-                    }
-                }
-            }
+        self.order.extend(0..contacts.len());
+        let mut rng = self.rng.clone();
+        let stop = Stopping {
+            tolerance: self.settings.tolerance,
+            max_iterations: self.settings.max_iterations,
+            depth: self.settings.penetration_tolerance.unwrap_or(f64::INFINITY),
+            relaxation: self.settings.relaxation,
+            h,
+            theta,
+        };
+        let solved = gauss_seidel::<V, S, L>(
+            contacts,
+            &mut self.order,
+            &mut rng,
+            self.cone,
+            stop,
+            &self.start_normal,
+            &mut bodies,
+        )
+        .map_err(|residual| ContactError::Diverged { time: t1, residual })?;
+        let converged = solved.residual <= stop.tolerance && solved.penetration <= stop.depth;
+        if !converged && !self.settings.accept_unconverged {
+            return Err(unconverged(t1, solved, stop));
         }
-        let converged = res <= tolerance && penetration <= depth;
-        if !converged && self.settings.fail_on_nonconvergence {
-            return Err(if res <= tolerance {
-                ContactError::TooDeep {
-                    time: t1,
-                    iterations,
-                    penetration,
-                    tolerance: depth,
-                }
-            } else {
-                ContactError::NotConverged {
-                    time: t1,
-                    iterations,
-                    residual: res,
-                    tolerance,
-                }
-            });
-        }
-
         let mut report = StepReport {
-            iterations,
-            residual: res,
+            iterations: solved.iterations,
+            residual: solved.residual,
             converged,
-            contacts: self.contacts.len(),
+            contacts: contacts.len(),
+            alert,
             ..StepReport::default()
         };
-        classify::<V, S, L>(
-            &mut self.contacts,
-            self.cone,
-            tolerance,
-            &bodies,
-            &mut report,
-        );
+        classify::<V, S, L>(contacts, self.cone, stop.tolerance, &bodies, &mut report);
 
         // Positions, then periodic wrap.
         let boundaries = *self.scene.boundaries();
-        let particles = self.scene.particles_mut();
-        let (position, velocity) = particles.kinematics_mut();
-        for ((q, v), &v0) in position
-            .iter_mut()
-            .zip(velocity.iter_mut())
-            .zip(&self.start_velocity)
-        {
-            *q += (v0 * (1.0 - theta) + *v * theta) * h;
-            if boundaries.any_periodic() {
+        let p = self.scene.particles();
+        position.clear();
+        position.extend(
+            p.positions()
+                .iter()
+                .zip(p.velocities())
+                .zip(velocity.iter())
+                .map(|((&q, &v0), &v)| q + (v0 * (1.0 - theta) + v * theta) * h),
+        );
+        if boundaries.any_periodic() {
+            for (q, v) in position.iter_mut().zip(velocity.iter_mut()) {
                 boundaries.wrap(q, v, t1);
             }
         }
-        self.time = t1;
 
-        // End-of-step gaps, and the impulses to start the next step from.
-        report.max_penetration = end_gaps(&mut self.contacts, &self.scene, t1);
+        // End-of-step gaps, and the position correction.
+        report.max_penetration = end_gaps(contacts, &self.scene, position, t1);
         report.solver_penetration = report.max_penetration;
         if let Some(depth) = self.settings.position_correction {
             report.correction_sweeps = self.projection.apply(
-                &self.contacts,
-                &mut self.scene,
+                contacts,
+                &self.scene,
+                position,
+                velocity,
                 &self.inv_mass,
                 t1,
                 depth,
                 self.settings.max_iterations,
             );
             if report.correction_sweeps > 0 {
-                report.max_penetration = end_gaps(&mut self.contacts, &self.scene, t1);
+                report.max_penetration = end_gaps(contacts, &self.scene, position, t1);
             }
         }
+        check_finite::<V, S>(position, velocity, omega)?;
+        self.commit(h, t1, rng, report);
+        Ok(report)
+    }
+
+    /// The fastest any pair can close, for the alert distance: the fastest particle with the
+    /// speed gravity adds in a step, plus the fastest wall.
+    fn fastest_closing(&self, h: f64) -> f64 {
+        let particles = self
+            .scene
+            .particles()
+            .velocities()
+            .iter()
+            .map(|v| v.length())
+            .fold(0.0, f64::max);
+        let walls = self
+            .scene
+            .walls()
+            .iter()
+            .map(|w| w.motion().max_speed())
+            .fold(0.0, f64::max);
+        particles + self.scene.gravity().map_or(0.0, |g| g.length() * h) + walls
+    }
+
+    /// Makes the trial state the engine's: positions, velocities, spins, contacts and the
+    /// impulses to warm-start the next step from.
+    fn commit(&mut self, h: f64, t1: f64, rng: Option<Xoshiro256PlusPlus>, report: StepReport) {
+        let particles = self.scene.particles_mut();
+        particles
+            .positions_mut()
+            .copy_from_slice(&self.trial.position);
+        let (velocity, omega) = particles.velocities_and_omegas_mut();
+        velocity.copy_from_slice(&self.trial.velocity);
+        omega.copy_from_slice(&self.trial.omega);
+        core::mem::swap(&mut self.contacts, &mut self.trial.contacts);
         self.warm.clear();
         self.warm.extend(
             self.contacts
@@ -381,9 +365,11 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
                 .filter(|c| c.impulse.normal > 0.0)
                 .map(|c| (c.key, c.impulse_vector())),
         );
-        check_finite(&self.scene)?;
+        self.warm_step = h;
+        self.rng = rng;
+        self.time = t1;
         self.last = report;
-        Ok(report)
+        self.totals.add(report);
     }
 
     /// Advances by one step of the settings' length.
@@ -408,11 +394,14 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> Engine<V, S> for ContactDynamics
         self.time
     }
 
-    /// Takes steps of h, the last one shortened to end exactly at `t`.
+    /// Takes steps of h, the last one shortened to end exactly at `t`. On an error the engine
+    /// is as it was before the call, the steps already taken undone.
     fn advance_to(&mut self, t: f64) -> Result<AdvanceReport, ContactError> {
         BackwardsInTime::check(self.time, t)?;
         let h = self.settings.step;
         let mut report = AdvanceReport::default();
+        // Only a call of several steps has steps to undo (one step undoes itself).
+        let saved = (t - self.time > h * (1.0 + 1e-9)).then(|| self.save());
         // A remainder below 10⁻⁹ h is roundoff of the step count, not a step.
         while t - self.time > 1e-9 * h {
             let remaining = t - self.time;
@@ -421,29 +410,93 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> Engine<V, S> for ContactDynamics
             } else {
                 h
             };
-            report.add(self.step_by(step)?);
+            match self.step_by(step) {
+                Ok(r) => report.add(r),
+                Err(e) => {
+                    if let Some(saved) = saved {
+                        self.restore(saved);
+                    }
+                    return Err(e);
+                }
+            }
         }
         Ok(report)
     }
 }
 
-fn check_finite<V: ParryVector, S: Spin>(scene: &Scene<V, S>) -> Result<(), ContactError> {
-    let p = scene.particles();
+impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
+    fn save(&self) -> Saved<V, S> {
+        let p = self.scene.particles();
+        Saved {
+            positions: p.positions().to_vec(),
+            velocities: p.velocities().to_vec(),
+            omegas: p.omegas().to_vec(),
+            contacts: self.contacts.clone(),
+            warm: self.warm.clone(),
+            warm_step: self.warm_step,
+            rng: self.rng.clone(),
+            time: self.time,
+            last: self.last,
+            totals: self.totals,
+        }
+    }
+
+    fn restore(&mut self, saved: Saved<V, S>) {
+        let particles = self.scene.particles_mut();
+        particles.positions_mut().copy_from_slice(&saved.positions);
+        let (velocity, omega) = particles.velocities_and_omegas_mut();
+        velocity.copy_from_slice(&saved.velocities);
+        omega.copy_from_slice(&saved.omegas);
+        self.contacts = saved.contacts;
+        self.warm = saved.warm;
+        self.warm_step = saved.warm_step;
+        self.rng = saved.rng;
+        self.time = saved.time;
+        self.last = saved.last;
+        self.totals = saved.totals;
+    }
+}
+
+/// The error of a solve that stopped at the iteration cap.
+fn unconverged(time: f64, solved: Outcome, stop: Stopping) -> ContactError {
+    if solved.residual <= stop.tolerance {
+        ContactError::TooDeep {
+            time,
+            iterations: solved.iterations,
+            penetration: solved.penetration,
+            tolerance: stop.depth,
+        }
+    } else {
+        ContactError::NotConverged {
+            time,
+            iterations: solved.iterations,
+            residual: solved.residual,
+            tolerance: stop.tolerance,
+        }
+    }
+}
+
+fn check_finite<V: Vector, S: Spin>(
+    positions: &[V],
+    velocities: &[V],
+    omegas: &[S::Omega<V>],
+) -> Result<(), ContactError> {
     let bad =
         |index: usize, what: &'static str, value: &dyn core::fmt::Debug| ContactError::NotFinite {
             index,
             what,
             value: format!("{value:?}"),
         };
-    for (i, (x, v)) in p.positions().iter().zip(p.velocities()).enumerate() {
+    for (i, (x, v)) in positions.iter().zip(velocities).enumerate() {
         if !x.is_finite() {
             return Err(bad(i, "position", x));
         }
         if !v.is_finite() {
             return Err(bad(i, "velocity", v));
         }
-        if S::ROTATES && !p.omega(i).is_finite() {
-            return Err(bad(i, "angular velocity", &p.omega(i)));
+        let w = S::omega::<V>(omegas[i]);
+        if S::ROTATES && !w.is_finite() {
+            return Err(bad(i, "angular velocity", &w));
         }
     }
     Ok(())

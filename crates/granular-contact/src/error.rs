@@ -89,6 +89,21 @@ pub enum ContactError {
         /// The residual.
         residual: f64,
     },
+    /// A periodic axis is shorter than twice the search reach (the largest centre distance
+    /// of a candidate pair, 2 a_max + alert distance): a pair could then touch through two
+    /// images at once.
+    #[error(
+        "periodic axis {axis} has length {length}, less than twice the pair search reach \
+         {reach} (2 × largest radius + alert distance)"
+    )]
+    PeriodicBoxTooSmall {
+        /// The axis (0 = x).
+        axis: usize,
+        /// Its length.
+        length: f64,
+        /// The search reach of the step.
+        reach: f64,
+    },
     /// The scene uses something this engine does not model.
     #[error("not supported by contact dynamics: {0}")]
     Unsupported(&'static str),

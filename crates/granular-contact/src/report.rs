@@ -7,7 +7,10 @@ pub struct StepReport {
     pub iterations: usize,
     /// Residual reached (docs/theory.md: the De Saxcé natural-map residual, relative).
     pub residual: f64,
-    /// Whether the residual fell below the tolerance.
+    /// Whether the residual fell below the tolerance (and the predicted penetration below
+    /// the penetration tolerance, if one is set). A step is unconverged only when the settings
+    /// accept it ([`Settings::accept_unconverged`](crate::Settings::accept_unconverged));
+    /// otherwise it is an error.
     pub converged: bool,
     /// Candidate contacts (within the alert distance).
     pub contacts: usize,
@@ -26,6 +29,9 @@ pub struct StepReport {
     pub correction_sweeps: usize,
     /// Largest distance of an impulse from its Coulomb cone (an impulse).
     pub max_cone_violation: f64,
+    /// The alert distance of the step: the settings' own, or wider when the fastest bodies
+    /// could close more than it within the step.
+    pub alert: f64,
 }
 
 /// What one [`advance_to`](granular_scene::Engine::advance_to) did.
@@ -39,7 +45,8 @@ pub struct AdvanceReport {
     pub max_iterations: usize,
     /// Largest residual at the end of a step.
     pub max_residual: f64,
-    /// Steps that stopped at the iteration cap above the tolerance.
+    /// Steps that stopped at the iteration cap above the tolerance, accepted because the
+    /// settings ask for it.
     pub unconverged_steps: usize,
     /// Largest penetration at the end of a step.
     pub max_penetration: f64,
@@ -65,5 +72,25 @@ impl AdvanceReport {
         self.correction_sweeps += step.correction_sweeps;
         self.max_cone_violation = self.max_cone_violation.max(step.max_cone_violation);
         self.last = step;
+    }
+}
+
+/// What an engine did since it was built.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub struct Totals {
+    /// Steps taken.
+    pub steps: u64,
+    /// Sweeps summed over the steps.
+    pub iterations: u64,
+    /// Steps that stopped at the iteration cap above the tolerance and were accepted
+    /// ([`Settings::accept_unconverged`](crate::Settings::accept_unconverged)).
+    pub unconverged_steps: u64,
+}
+
+impl Totals {
+    pub(crate) fn add(&mut self, step: StepReport) {
+        self.steps += 1;
+        self.iterations += step.iterations as u64;
+        self.unconverged_steps += u64::from(!step.converged);
     }
 }

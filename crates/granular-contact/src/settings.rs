@@ -28,14 +28,14 @@ pub struct Settings {
     pub(crate) overlap_tolerance: Option<f64>,
     pub(crate) penetration_tolerance: Option<f64>,
     pub(crate) position_correction: Option<f64>,
-    pub(crate) fail_on_nonconvergence: bool,
+    pub(crate) accept_unconverged: bool,
 }
 
 impl Settings {
     /// Time step `h`, θ = 1, tolerance 10⁻⁸, at most 1000 iterations, warm start on, the
     /// contacts swept in a fixed order without relaxation, an alert distance of a tenth of
-    /// the smallest radius, a start overlap tolerance of 10⁻⁹ of it, and non-convergence
-    /// reported but not an error.
+    /// the smallest radius, a start overlap tolerance of 10⁻⁹ of it, and a solve that stops
+    /// at the iteration cap above the tolerance an error.
     #[must_use]
     pub fn new(step: f64) -> Self {
         Self {
@@ -50,7 +50,7 @@ impl Settings {
             overlap_tolerance: None,
             penetration_tolerance: None,
             position_correction: None,
-            fail_on_nonconvergence: false,
+            accept_unconverged: false,
         }
     }
 
@@ -134,10 +134,18 @@ impl Settings {
         self
     }
 
-    /// Make a solve that stops at the iteration cap above the tolerance an error.
+    /// Accept a solve that stops at the iteration cap above the tolerance (or above the
+    /// penetration tolerance) instead of returning [`NotConverged`] or [`TooDeep`]. Each such
+    /// step says so in its report (`converged: false`) and is counted in
+    /// [`AdvanceReport::unconverged_steps`] and the engine's
+    /// [`totals`](crate::ContactDynamics::totals).
+    ///
+    /// [`NotConverged`]: crate::ContactError::NotConverged
+    /// [`TooDeep`]: crate::ContactError::TooDeep
+    /// [`AdvanceReport::unconverged_steps`]: crate::AdvanceReport::unconverged_steps
     #[must_use]
-    pub fn fail_on_nonconvergence(mut self, fail: bool) -> Self {
-        self.fail_on_nonconvergence = fail;
+    pub fn accept_unconverged(mut self, accept: bool) -> Self {
+        self.accept_unconverged = accept;
         self
     }
 

@@ -44,6 +44,27 @@ impl<V: Vector, S: Spin> Bodies<'_, V, S> {
         g
     }
 
+    /// The sum of the magnitudes of the terms that make up the contact's shifted velocity,
+    /// |v_i| + |v_j| + a_i|ω_i| + a_j|ω_j| + |b|: its floating-point resolution is
+    /// about ε times this.
+    #[inline]
+    pub fn velocity_magnitude<L: ContactLaw<S>>(&self, c: &Contact<V>) -> f64 {
+        let mut sum = self.velocity[c.i].length() + c.bias.abs();
+        if S::ROTATES && L::FRICTION {
+            sum += c.arm_i * S::omega::<V>(self.omega[c.i]).length();
+        }
+        match c.partner {
+            Partner::Particle(j) => {
+                sum += self.velocity[j].length();
+                if S::ROTATES && L::FRICTION {
+                    sum += c.arm_j * S::omega::<V>(self.omega[j]).length();
+                }
+            }
+            Partner::Wall { .. } => sum += c.wall_velocity.length(),
+        }
+        sum
+    }
+
     /// The contact velocity in the contact frame, its normal part shifted by the bias of the
     /// impact law.
     #[inline]
@@ -128,8 +149,14 @@ pub(crate) fn sweep<V: Vector, S: Spin, L: ContactLaw<S>>(
     (change, impulse)
 }
 
+/// Multiple of the machine epsilon below which a contact's error is roundoff.
+pub(crate) const ROUNDOFF: f64 = 16.0 * f64::EPSILON;
+
 /// The residual of the current impulses (docs/theory.md):
-/// √Σ|r_α − Π_K(r_α − ρ_α û_α)|² / max(√Σ|r_α|², √Σ_{q⁰_n,α < 0}|ρ_α q⁰_α|²), ρ_α = 1/w_n.
+/// √Σ e_α² / max(√Σ|r_α|², √Σ_{q⁰_n,α < 0}|ρ_α q⁰_α|²), ρ_α = 1/w_n, with
+/// e_α = |r_α − Π_K(r_α − ρ_α û_α)|, counted as 0 when below ρ_α × 16ε × the velocity
+/// magnitude of the contact: an error its velocities cannot resolve in floating point is
+/// none.
 pub(crate) fn residual<V: Vector, S: Spin, L: ContactLaw<S>>(
     contacts: &[Contact<V>],
     cone: CoulombCone,
@@ -143,6 +170,13 @@ pub(crate) fn residual<V: Vector, S: Spin, L: ContactLaw<S>>(
             cone.residual(u, c.impulse, rho)
         } else {
             Signorini.residual(u.normal, c.impulse.normal, rho)
+        };
+        let floor = rho * ROUNDOFF * bodies.velocity_magnitude::<L>(c);
+        // An overflowing magnitude resolves nothing: the error stays, and shows.
+        let e = if e <= floor && floor.is_finite() {
+            0.0
+        } else {
+            e
         };
         error += e * e;
         impulse += c.impulse.length_squared();
@@ -189,10 +223,13 @@ pub(crate) fn predicted_penetration<V: Vector, S: Spin, L: ContactLaw<S>>(
 }
 
 /// Applies to each contact the previous step's impulse of the same pair (`warm`, sorted by
-/// key like `contacts`), projected onto today's cone.
+/// key like `contacts`) times `scale`, projected onto today's cone. An impulse is a force
+/// times the step, so a step of another length starts from the old one scaled by
+/// h_new/h_old.
 pub(crate) fn warm_start<V: Vector, S: Spin, L: ContactLaw<S>>(
     contacts: &mut [Contact<V>],
     warm: &[(u64, V)],
+    scale: f64,
     cone: CoulombCone,
     bodies: &mut Bodies<'_, V, S>,
 ) {
@@ -202,7 +239,7 @@ pub(crate) fn warm_start<V: Vector, S: Spin, L: ContactLaw<S>>(
             k += 1;
         }
         if k < warm.len() && warm[k].0 == c.key {
-            let mut r = cone.project(Local::split(warm[k].1, c.normal));
+            let mut r = cone.project(Local::split(warm[k].1 * scale, c.normal));
             if !L::FRICTION {
                 r.tangent = V::ZERO;
             }
@@ -231,4 +268,87 @@ pub(crate) fn classify<V: Vector, S: Spin, L: ContactLaw<S>>(
         }
         report.max_cone_violation = report.max_cone_violation.max(cone.violation(c.impulse));
     }
+}
+
+/// What a solve reached.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Outcome {
+    pub iterations: usize,
+    pub residual: f64,
+    pub penetration: f64,
+}
+
+/// The stopping rules of a solve.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Stopping {
+    pub tolerance: f64,
+    pub max_iterations: usize,
+    /// Largest predicted end-of-step overlap accepted (∞: none asked).
+    pub depth: f64,
+    pub relaxation: f64,
+    pub h: f64,
+    pub theta: f64,
+}
+
+/// Sweeps until the residual is below the tolerance and the predicted penetration below the
+/// depth, or the iteration cap, or a sweep that changes nothing; `Err(residual)` when the
+/// residual is not finite.
+///
+/// The exact residual costs a pass over the contacts; it is evaluated only once the sweep's
+/// own change of impulse, |Δr|/scale, says the solve may have converged (a sweep that changes
+/// nothing has solved every local problem, hence the global one).
+pub(crate) fn gauss_seidel<V: Vector, S: Spin, L: ContactLaw<S>>(
+    contacts: &mut [Contact<V>],
+    order: &mut [usize],
+    rng: &mut Option<granular_core::Xoshiro256PlusPlus>,
+    cone: CoulombCone,
+    stop: Stopping,
+    start_normal: &[f64],
+    bodies: &mut Bodies<'_, V, S>,
+) -> Result<Outcome, f64> {
+    use granular_core::rand::seq::SliceRandom;
+    let free_scale = contacts.iter().map(needed_squared).sum::<f64>();
+    let mut out = Outcome {
+        iterations: 0,
+        residual: f64::INFINITY,
+        penetration: 0.0,
+    };
+    while out.iterations < stop.max_iterations {
+        if let Some(rng) = rng {
+            order.shuffle(rng);
+        }
+        let (change, impulse) = sweep::<V, S, L>(contacts, order, cone, stop.relaxation, bodies);
+        out.iterations += 1;
+        let scale = impulse.max(free_scale).sqrt();
+        let moved = if scale > 0.0 {
+            change.sqrt() / scale
+        } else {
+            change.sqrt()
+        };
+        if moved <= stop.tolerance || out.iterations == stop.max_iterations || !moved.is_finite() {
+            out.residual = residual::<V, S, L>(contacts, cone, bodies);
+            if !out.residual.is_finite() {
+                return Err(out.residual);
+            }
+            if out.residual <= stop.tolerance {
+                if stop.depth.is_finite() {
+                    out.penetration = predicted_penetration::<V, S, L>(
+                        contacts,
+                        start_normal,
+                        stop.h,
+                        stop.theta,
+                        bodies,
+                    );
+                }
+                if out.penetration <= stop.depth {
+                    break;
+                }
+            } else if change == 0.0 {
+                // A sweep that changes no impulse at all is a fixed point in floating point:
+                // the residual left is roundoff, and more sweeps cannot lower it.
+                break;
+            }
+        }
+    }
+    Ok(out)
 }

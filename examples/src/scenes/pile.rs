@@ -307,7 +307,9 @@ fn run_contact(
     let settings = Settings::new(options.h)
         .tolerance(options.tolerance)
         .max_iterations(5000)
-        .position_correction(options.correction * A_MIN);
+        .position_correction(options.correction * A_MIN)
+        // Steps at the cap are counted below, not an error.
+        .accept_unconverged(true);
     let law = contact::Frictional::constant(0.0, options.mu)?;
     let mut engine = ContactDynamics::new(pour.scene()?, law, settings)?;
     let mut csv = String::from(

@@ -139,10 +139,16 @@ fn non_convergence_is_reported_or_an_error() {
             .unwrap()
     };
     let settings = Settings::new(1e-3).warm_start(false).max_iterations(3);
-    let mut reported = engine(column(), settings).unwrap();
+    // Accepted only when asked for, and then counted.
+    let mut reported = engine(column(), settings.accept_unconverged(true)).unwrap();
     let step = reported.step().unwrap();
     assert!(!step.converged && step.iterations == 3 && step.residual > 1e-8);
-    let mut failing = engine(column(), settings.fail_on_nonconvergence(true)).unwrap();
+    let advanced = reported.advance_to(3e-3).unwrap();
+    assert_eq!(advanced.unconverged_steps, 2);
+    assert_eq!(reported.totals().unconverged_steps, 3);
+    assert_eq!(reported.totals().steps, 3);
+    // By default an error.
+    let mut failing = engine(column(), settings).unwrap();
     let err = failing.step().unwrap_err();
     assert!(
         matches!(err, ContactError::NotConverged { iterations: 3, .. }),
@@ -151,12 +157,12 @@ fn non_convergence_is_reported_or_an_error() {
     // A residual tolerance the first sweep meets, but a penetration bound it cannot: the
     // error names the predicted depth against the bound.
     let deep = settings.tolerance(1e3).penetration_tolerance(1e-15);
-    let step = engine(column(), deep).unwrap().step().unwrap();
-    assert!(!step.converged && step.residual <= 1e3);
-    let err = engine(column(), deep.fail_on_nonconvergence(true))
+    let step = engine(column(), deep.accept_unconverged(true))
         .unwrap()
         .step()
-        .unwrap_err();
+        .unwrap();
+    assert!(!step.converged && step.residual <= 1e3);
+    let err = engine(column(), deep).unwrap().step().unwrap_err();
     assert!(
         matches!(err, ContactError::TooDeep { iterations: 3, penetration, tolerance, .. }
             if penetration > tolerance && tolerance.to_bits() == 1e-15f64.to_bits()),

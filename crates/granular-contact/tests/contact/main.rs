@@ -4,6 +4,8 @@
 mod bad_input;
 mod bouncing_ball;
 mod box_corner;
+mod detection;
+mod failed_steps;
 mod graph_properties;
 mod hard_packings;
 mod incline;

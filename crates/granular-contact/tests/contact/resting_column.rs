@@ -246,3 +246,71 @@ fn penetration_bounds_hold_at_a_loose_tolerance() {
     assert!(projected.0 < depth * (1.0 + 1e-5), "{}", projected.0 / A);
     assert!(projected.3 > 0);
 }
+
+#[test]
+fn overlaps_close_within_one_step_for_theta_one_and_one_half() {
+    // A column whose beads overlap by 10⁻⁴ a (accepted at the start, then the tolerance is
+    // tightened to the default 10⁻⁹ a): the step must reopen every overlap,
+    // g_{k+1} = g_k + h((1 − θ)U_k + θU_{k+1}) ≥ 0, whatever θ. The exact solve leaves the
+    // gaps at zero up to the roundoff of positions of order 10 (10⁻¹⁵, 10⁻⁶ of the bound).
+    let (n, overlap) = (10usize, 1e-4 * A);
+    for theta in [1.0, 0.5] {
+        let scene = Scene::<DVec2>::builder()
+            .gravity(DVec2::new(0.0, -G))
+            .wall(SceneWall::new(Plane::new(DVec2::ZERO, DVec2::Y).unwrap()))
+            .wall_tolerance(2.0 * overlap)
+            .particles((0..n).map(|i| {
+                let y = A - overlap + (2.0 * A - overlap) * i as f64;
+                ParticleInit::new(DVec2::new(0.0, y), A).mass(Mass::Given(M))
+            }))
+            .build()
+            .unwrap();
+        let settings = Settings::new(H).theta(theta).tolerance(1e-12);
+        let mut engine = ContactDynamics::new(
+            scene,
+            Frictionless::constant(0.0).unwrap(),
+            settings.overlap_tolerance(2.0 * overlap),
+        )
+        .unwrap();
+        engine.set_settings(settings).unwrap();
+        let report = engine.step().unwrap();
+        eprintln!(
+            "column with overlaps 1e-4 a, θ = {theta}: after one step max penetration {:.2e} a",
+            report.max_penetration / A
+        );
+        assert!(report.converged);
+        assert!(
+            report.max_penetration < 1e-9 * A,
+            "θ = {theta}: {:.3e} a left",
+            report.max_penetration / A
+        );
+    }
+}
+
+#[test]
+fn shortened_last_step_starts_from_rescaled_impulses() {
+    // advance_to ends on t with a step of h/2: the impulses at rest are m g h (N − i) per
+    // step, so the previous step's, scaled by h_new/h_old, solve the short step at once —
+    // and the next full step's from the short one's, scaled back. Unscaled they are off by
+    // the whole impulse and cost as many sweeps as a cold start.
+    let n = 20;
+    let mut engine = column(n, true, 1e-10);
+    engine.advance_to(20.0 * H).unwrap();
+    let short = engine.advance_to(20.5 * H).unwrap();
+    for i in 0..n {
+        let expected = M * G * 0.5 * H * (n - i) as f64;
+        let got = impulse_under(&engine, i);
+        assert!(
+            (got - expected).abs() < 1e-8 * expected,
+            "{i}: {got} vs {expected}"
+        );
+    }
+    let full = engine.advance_to(21.5 * H).unwrap();
+    eprintln!(
+        "column N = {n}: short last step {} sweeps, next full step {}",
+        short.last.iterations, full.last.iterations
+    );
+    assert_eq!((short.steps, full.steps), (1, 1));
+    assert!(short.last.iterations <= 5, "{}", short.last.iterations);
+    assert!(full.last.iterations <= 5, "{}", full.last.iterations);
+}
