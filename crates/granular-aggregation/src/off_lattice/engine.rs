@@ -207,8 +207,9 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
         Ok(())
     }
 
-    /// Walks walkers until one sticks; returns where and to what.
-    fn walk<R: Rng + ?Sized>(&mut self, rng: &mut R) -> (V, u32) {
+    /// Walks walkers until one sticks; returns where and to what. The aggregate is left
+    /// as it was: [`Self::attach`] adds the particle.
+    pub fn walk<R: Rng + ?Sized>(&mut self, rng: &mut R) -> (V, u32) {
         let c = self.settings.contact;
         'walker: loop {
             self.stats.walkers += 1;

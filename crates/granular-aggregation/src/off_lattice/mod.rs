@@ -1,6 +1,7 @@
 //! Off-lattice diffusion-limited aggregation of equal discs (2D) and spheres (3D).
 
 mod engine;
+mod probe;
 
 use granular_core::{ParameterError, params, rng};
 
@@ -232,6 +233,24 @@ impl<V: Space> OffLattice<V> {
         4.0 * self.radius
     }
 
+    /// The growth loop's parameters.
+    fn settings(&self) -> Settings {
+        Settings {
+            contact: 2.0 * self.radius,
+            sticking: self.sticking,
+            rebound: self.rebound,
+            max_levels: self.max_levels,
+        }
+    }
+
+    /// The kill-ring factor, if walkers are killed.
+    fn kill(&self) -> Option<f64> {
+        match self.launch {
+            Launch::KillRing { factor } => Some(factor),
+            Launch::ExactReturn => None,
+        }
+    }
+
     fn run<N: NearRule<V>>(
         &self,
         rule: N,
@@ -239,25 +258,16 @@ impl<V: Space> OffLattice<V> {
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<Cluster<V>, AggregationError> {
         let contact = 2.0 * self.radius;
-        let settings = Settings {
-            contact,
-            sticking: self.sticking,
-            rebound: self.rebound,
-            max_levels: self.max_levels,
-        };
+        let settings = self.settings();
         let mut rng = rng::stream(self.seed, member);
         let mut reporter = Reporter::new(self.progress_every, self.particles, progress);
         let h = self.fine_cell();
         let (positions, parents, mut stats, geometry) = match self.substrate {
             None => {
-                let kill = match self.launch {
-                    Launch::KillRing { factor } => Some(factor),
-                    Launch::ExactReturn => None,
-                };
                 let mut engine = Engine::new(
                     settings,
                     rule,
-                    Radial::new(contact, kill),
+                    Radial::new(contact, self.kill()),
                     Domain::centred(h),
                     self.particles,
                     false,

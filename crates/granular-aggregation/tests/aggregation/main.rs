@@ -8,6 +8,7 @@ mod determinism;
 mod exact_return;
 mod fractal_dimension;
 mod growth_variants;
+mod harmonic_measure;
 mod isotropy;
 mod lune_exit;
 mod substrate_memory;

@@ -2,6 +2,8 @@
 
 #![allow(dead_code)]
 
+pub mod boxes;
+
 use granular_aggregation::Cluster;
 use granular_core::Vector;
 
