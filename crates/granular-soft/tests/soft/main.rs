@@ -9,6 +9,7 @@ mod differential;
 mod energy_conservation;
 mod extreme_overlap;
 mod failed_steps;
+mod incline_friction;
 mod integrator_order;
 mod linear_restitution;
 mod monodisperse;
