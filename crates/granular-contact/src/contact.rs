@@ -6,7 +6,7 @@ use granular_scene::wall::{ParryVector, SceneWall, Wall, WallKind};
 use granular_scene::{Particles, Scene};
 
 use crate::error::ContactError;
-use crate::graph::{ContactState, Local};
+use crate::graph::{ContactState, CoulombCone, Local};
 use crate::grid::pair_grid;
 use crate::local::Delassus;
 
@@ -44,6 +44,7 @@ pub struct Contact<V> {
     pub(crate) free: Local<V>,
     pub(crate) impulse: Local<V>,
     pub(crate) state: ContactState,
+    pub(crate) cone: CoulombCone,
 }
 
 impl<V: Vector> Contact<V> {
@@ -95,6 +96,12 @@ impl<V: Vector> Contact<V> {
     pub fn state(&self) -> ContactState {
         self.state
     }
+
+    /// The Coulomb cone of the contact's material pair.
+    #[must_use]
+    pub fn cone(&self) -> CoulombCone {
+        self.cone
+    }
 }
 
 const WALL_BIT: u64 = 1 << 31;
@@ -134,6 +141,7 @@ fn new_contact<V: Vector>(
         free: Local::ZERO,
         impulse: Local::ZERO,
         state: ContactState::Open,
+        cone: CoulombCone::FRICTIONLESS,
     }
 }
 

@@ -7,12 +7,13 @@ use granular_scene::{BackwardsInTime, Engine, Scene};
 use crate::contact::{Contact, MAX_PARTICLES, Partner, detect, end_gaps};
 use crate::correction::PositionProjection;
 use crate::error::ContactError;
-use crate::graph::CoulombCone;
+use crate::jacobi::Jacobi;
 use crate::law::ContactLaw;
 use crate::report::{AdvanceReport, StepReport, Totals};
 use crate::settings::Settings;
-use crate::shift::{Shift, prepare};
-use crate::solver::{Bodies, Outcome, Stopping, classify, gauss_seidel, warm_start};
+use crate::settings::Solver;
+use crate::shift::{Materials, Shift, prepare};
+use crate::solver::{Bodies, Outcome, Stopping, Sweeper, classify, solve, warm_start};
 
 /// Non-smooth contact dynamics of a scene of rigid disks (2D) or spheres (3D).
 ///
@@ -35,7 +36,6 @@ pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     scene: Scene<V, S>,
     law: L,
     settings: Settings,
-    cone: CoulombCone,
     alert: f64,
     overlap_tolerance: f64,
     time: f64,
@@ -50,8 +50,10 @@ pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     // Scratch of a step.
     trial: Trial<V, S>,
     wall_velocity: Vec<(V, V)>,
+    wall_materials: Vec<granular_scene::MaterialId>,
     start_normal: Vec<f64>,
     order: Vec<usize>,
+    jacobi: Jacobi<V>,
     projection: PositionProjection<V>,
 }
 
@@ -110,7 +112,6 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         let inv_inertia = p.inv_inertias().to_vec();
         let rng = settings.shuffle.map(|seed| rng::stream(seed, 0));
         Ok(Self {
-            cone: law.cone(),
             scene,
             law,
             settings,
@@ -132,8 +133,10 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
                 position: Vec::new(),
             },
             wall_velocity: Vec::new(),
+            wall_materials: Vec::new(),
             start_normal: Vec::new(),
             order: Vec::new(),
+            jacobi: Jacobi::default(),
             projection: PositionProjection::new(),
         })
     }
@@ -240,9 +243,17 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
                 .iter()
                 .map(|w| (w.motion().velocity(t0), w.motion().velocity(t1))),
         );
+        self.wall_materials.clear();
+        self.wall_materials
+            .extend(self.scene.walls().iter().map(|w| w.material));
+        let materials = Materials {
+            particles: self.scene.particles().materials(),
+            walls: &self.wall_materials,
+        };
         prepare::<V, S, L>(
             contacts,
             &self.law,
+            materials,
             shift,
             &self.wall_velocity,
             self.scene.gravity(),
@@ -251,11 +262,24 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         );
         if self.settings.warm_start {
             let scale = h / self.warm_step;
-            warm_start::<V, S, L>(contacts, &self.warm, scale, self.cone, &mut bodies);
+            warm_start::<V, S, L>(contacts, &self.warm, scale, &mut bodies);
         }
-        self.order.clear();
-        self.order.extend(0..contacts.len());
         let mut rng = self.rng.clone();
+        let sweeper = match self.settings.solver {
+            Solver::GaussSeidel => {
+                self.order.clear();
+                self.order.extend(0..contacts.len());
+                Sweeper::GaussSeidel {
+                    order: &mut self.order,
+                    rng: &mut rng,
+                }
+            }
+            Solver::Jacobi => {
+                self.jacobi
+                    .prepare(contacts, self.inv_mass.len(), &self.inv_mass);
+                Sweeper::Jacobi(&mut self.jacobi)
+            }
+        };
         let stop = Stopping {
             tolerance: self.settings.tolerance,
             max_iterations: self.settings.max_iterations,
@@ -264,16 +288,8 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             h,
             theta,
         };
-        let solved = gauss_seidel::<V, S, L>(
-            contacts,
-            &mut self.order,
-            &mut rng,
-            self.cone,
-            stop,
-            &self.start_normal,
-            &mut bodies,
-        )
-        .map_err(|residual| ContactError::Diverged { time: t1, residual })?;
+        let solved = solve::<V, S, L>(contacts, sweeper, stop, &self.start_normal, &mut bodies)
+            .map_err(|residual| ContactError::Diverged { time: t1, residual })?;
         let converged = solved.residual <= stop.tolerance && solved.penetration <= stop.depth;
         if !converged && !self.settings.accept_unconverged {
             return Err(unconverged(t1, solved, stop));
@@ -286,7 +302,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             alert,
             ..StepReport::default()
         };
-        classify::<V, S, L>(contacts, self.cone, stop.tolerance, &bodies, &mut report);
+        classify::<V, S, L>(contacts, stop.tolerance, &bodies, &mut report);
 
         // Positions, then periodic wrap.
         let boundaries = *self.scene.boundaries();

@@ -5,27 +5,40 @@ use core::fmt::Debug;
 
 use granular_collision::NormalRestitution;
 use granular_core::{Friction, Restitution, Spin, Spinning};
+use granular_scene::{MaterialId, PairTable};
 
 use crate::error::ContactError;
 use crate::graph::CoulombCone;
 
+/// The materials of the two sides of a contact.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct MaterialPair {
+    /// The particle's material.
+    pub particle: MaterialId,
+    /// The partner's material.
+    pub partner: MaterialId,
+    /// Whether the partner is a wall (particle–wall tables are not symmetric).
+    pub wall: bool,
+}
+
 /// The law every contact of a scene obeys: the Newton impact law
-/// 0 ≤ U_{k+1} + e U_k ⊥ P_n ≥ 0 with restitution e, and Coulomb's cone of coefficient μ.
+/// 0 ≤ U_{k+1} + e U_k ⊥ P_n ≥ 0 with restitution e, and Coulomb's cone of coefficient μ,
+/// both possibly depending on the materials that touch.
 ///
-/// Implemented by [`Frictionless`] for any spin model and by [`Frictional`] for
-/// [`Spinning`] scenes only: friction spins the bodies, so a frictional law on a
-/// [`Spinless`](granular_core::Spinless) scene does not compile.
-pub trait ContactLaw<S: Spin>: Copy + Debug + Send + Sync + 'static {
+/// Implemented by [`Frictionless`] for any spin model and by [`Frictional`] and
+/// [`PairwiseFrictional`] for [`Spinning`] scenes only: friction spins the bodies, so a
+/// frictional law on a [`Spinless`](granular_core::Spinless) scene does not compile.
+pub trait ContactLaw<S: Spin>: Clone + Debug + Send + Sync + 'static {
     /// Whether the law has friction; without it the tangential problem is never computed.
     const FRICTION: bool;
 
-    /// Coefficient of normal restitution at approach speed `approach_speed` ≥ 0.
+    /// Coefficient of normal restitution of `pair` at approach speed `approach_speed` ≥ 0.
     #[must_use]
-    fn restitution(&self, approach_speed: f64) -> f64;
+    fn restitution(&self, pair: MaterialPair, approach_speed: f64) -> f64;
 
-    /// The Coulomb cone of the law (the normal half-line for [`Frictionless`]).
+    /// The Coulomb cone of `pair` (the normal half-line for [`Frictionless`]).
     #[must_use]
-    fn cone(&self) -> CoulombCone;
+    fn cone(&self, pair: MaterialPair) -> CoulombCone;
 }
 
 /// Frictionless contacts: Signorini and the Newton impact law only.
@@ -63,12 +76,12 @@ impl<S: Spin, R: NormalRestitution> ContactLaw<S> for Frictionless<R> {
     const FRICTION: bool = false;
 
     #[inline]
-    fn restitution(&self, approach_speed: f64) -> f64 {
+    fn restitution(&self, _: MaterialPair, approach_speed: f64) -> f64 {
         self.restitution.at(approach_speed)
     }
 
     #[inline]
-    fn cone(&self) -> CoulombCone {
+    fn cone(&self, _: MaterialPair) -> CoulombCone {
         CoulombCone::FRICTIONLESS
     }
 }
@@ -122,12 +135,133 @@ impl<R: NormalRestitution> ContactLaw<Spinning> for Frictional<R> {
     const FRICTION: bool = true;
 
     #[inline]
-    fn restitution(&self, approach_speed: f64) -> f64 {
+    fn restitution(&self, _: MaterialPair, approach_speed: f64) -> f64 {
         self.restitution.at(approach_speed)
     }
 
     #[inline]
-    fn cone(&self) -> CoulombCone {
+    fn cone(&self, _: MaterialPair) -> CoulombCone {
         CoulombCone::new(self.friction)
+    }
+}
+
+/// Restitution and friction per material pair, from the scene's materials, through
+/// granular-scene's [`PairTable`]: a pair of particles, or a particle and a wall (walls
+/// carry a material too), takes [`Material::pair`](granular_scene::Material::pair) of the two
+/// materials (geometric means of the restitutions and frictions). The cone's coefficient is the pair's dynamic friction: a Coulomb graph has one coefficient,
+/// and the dynamic one is what a sliding contact feels. Any pair can be overridden.
+///
+/// ```
+/// use granular_contact::PairwiseFrictional;
+/// use granular_scene::Material;
+/// let ice = Material::new(900.0, 9e9, 0.33, 0.5)?.with_friction(0.1, 0.05)?;
+/// let rubber = Material::new(1100.0, 0.05e9, 0.49, 0.6)?.with_friction(1.0, 0.8)?;
+/// let law = PairwiseFrictional::from_materials(&[ice, rubber])?;
+/// assert!((law.particles().get(0, 1).1.mu() - (0.05f64 * 0.8).sqrt()).abs() < 1e-15);
+/// # Ok::<(), Box<dyn std::error::Error>>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct PairwiseFrictional {
+    particles: PairTable<(f64, CoulombCone)>,
+    walls: PairTable<(f64, CoulombCone)>,
+}
+
+impl PairwiseFrictional {
+    /// From the materials of a scene ([`Scene::materials`](granular_scene::Scene::materials)).
+    ///
+    /// # Errors
+    /// A mixed restitution or friction that is not a valid coefficient.
+    pub fn from_materials(materials: &[granular_scene::Material]) -> Result<Self, ContactError> {
+        let law = |e: f64, mu: f64| -> Result<(f64, CoulombCone), ContactError> {
+            Ok((
+                Restitution::new(e)?.get(),
+                CoulombCone::new(Friction::new(mu)?),
+            ))
+        };
+        let particles = PairTable::particle_pairs(materials, |a, b| {
+            let p = a.pair(b);
+            law(p.restitution, p.friction_dynamic)
+        })?;
+        let walls = PairTable::wall_pairs(materials, |p, w| {
+            let m = p.pair(w);
+            law(m.restitution, m.friction_dynamic)
+        })?;
+        Ok(Self { particles, walls })
+    }
+
+    /// Restitution and cone per pair of particle materials (symmetric).
+    #[must_use]
+    pub fn particles(&self) -> &PairTable<(f64, CoulombCone)> {
+        &self.particles
+    }
+
+    /// Restitution and cone per (particle material, wall material).
+    #[must_use]
+    pub fn walls(&self) -> &PairTable<(f64, CoulombCone)> {
+        &self.walls
+    }
+
+    /// Overrides the law of particles of materials `a` and `b` (a measured pair value).
+    ///
+    /// # Errors
+    /// An invalid coefficient, or a material id out of range.
+    pub fn set_particle_pair(
+        &mut self,
+        a: MaterialId,
+        b: MaterialId,
+        e: f64,
+        mu: f64,
+    ) -> Result<(), ContactError> {
+        let law = (
+            Restitution::new(e)?.get(),
+            CoulombCone::new(Friction::new(mu)?),
+        );
+        self.particles
+            .set_pair(a, b, law)
+            .map_err(|_| ContactError::Unsupported("a material id beyond the scene's materials"))
+    }
+
+    /// Overrides the law of a particle of material `p` on a wall of material `w`.
+    ///
+    /// # Errors
+    /// An invalid coefficient, or a material id out of range.
+    pub fn set_wall_pair(
+        &mut self,
+        p: MaterialId,
+        w: MaterialId,
+        e: f64,
+        mu: f64,
+    ) -> Result<(), ContactError> {
+        let law = (
+            Restitution::new(e)?.get(),
+            CoulombCone::new(Friction::new(mu)?),
+        );
+        self.walls
+            .set_ordered(p, w, law)
+            .map_err(|_| ContactError::Unsupported("a material id beyond the scene's materials"))
+    }
+
+    #[inline]
+    fn entry(&self, pair: MaterialPair) -> (f64, CoulombCone) {
+        let table = if pair.wall {
+            &self.walls
+        } else {
+            &self.particles
+        };
+        *table.get(pair.particle, pair.partner)
+    }
+}
+
+impl ContactLaw<Spinning> for PairwiseFrictional {
+    const FRICTION: bool = true;
+
+    #[inline]
+    fn restitution(&self, pair: MaterialPair, _: f64) -> f64 {
+        self.entry(pair).0
+    }
+
+    #[inline]
+    fn cone(&self, pair: MaterialPair) -> CoulombCone {
+        self.entry(pair).1
     }
 }

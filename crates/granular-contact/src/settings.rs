@@ -29,6 +29,22 @@ pub struct Settings {
     pub(crate) penetration_tolerance: Option<f64>,
     pub(crate) position_correction: Option<f64>,
     pub(crate) accept_unconverged: bool,
+    pub(crate) solver: Solver,
+}
+
+/// The iterative method that solves the contacts of a step together; each solves every
+/// contact's local problem exactly ([`solve_local`](crate::solve_local)) and stops on the
+/// same residual.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Solver {
+    /// Nonlinear Gauss–Seidel (NSGS): each contact in turn, from the velocities its
+    /// predecessors in the sweep left; shuffled and relaxed as the settings say.
+    #[default]
+    GaussSeidel,
+    /// Damped projected Jacobi: every contact from the same velocities, the changes applied
+    /// together and damped by 1/max(k_i, k_j), k the bodies' contact counts. Slower to
+    /// converge, but each sweep is independent of the order (docs/theory.md).
+    Jacobi,
 }
 
 impl Settings {
@@ -51,6 +67,7 @@ impl Settings {
             penetration_tolerance: None,
             position_correction: None,
             accept_unconverged: false,
+            solver: Solver::GaussSeidel,
         }
     }
 
@@ -146,6 +163,13 @@ impl Settings {
     #[must_use]
     pub fn accept_unconverged(mut self, accept: bool) -> Self {
         self.accept_unconverged = accept;
+        self
+    }
+
+    /// The solver (Gauss–Seidel by default).
+    #[must_use]
+    pub fn solver(mut self, solver: Solver) -> Self {
+        self.solver = solver;
         self
     }
 

@@ -5,8 +5,9 @@ use granular_core::{Spin, Vector};
 
 use crate::contact::{Contact, Partner};
 use crate::graph::Local;
-use crate::law::ContactLaw;
+use crate::law::{ContactLaw, MaterialPair};
 use crate::solver::Bodies;
+use granular_scene::MaterialId;
 
 /// What fixes the shift b of a step.
 #[derive(Debug, Clone, Copy)]
@@ -44,6 +45,28 @@ impl Shift {
     }
 }
 
+/// The materials of the particles and the walls of a scene.
+#[derive(Debug, Clone, Copy)]
+pub(crate) struct Materials<'a> {
+    pub particles: &'a [MaterialId],
+    pub walls: &'a [MaterialId],
+}
+
+impl Materials<'_> {
+    #[inline]
+    fn pair<V>(&self, c: &Contact<V>) -> MaterialPair {
+        let (partner, wall) = match c.partner {
+            Partner::Particle(j) => (self.particles[j], false),
+            Partner::Wall { wall, .. } => (self.walls[wall], true),
+        };
+        MaterialPair {
+            particle: self.particles[c.i],
+            partner,
+            wall,
+        }
+    }
+}
+
 /// Sets up the contacts of a step: their normal velocities U_k at the start (into
 /// `start_normal`), gravity added to the velocities, which contacts are active, their shifts
 /// b and free velocities q⁰ (U_free + b). `wall_velocity` holds each wall's velocity at
@@ -52,6 +75,7 @@ impl Shift {
 pub(crate) fn prepare<V: Vector, S: Spin, L: ContactLaw<S>>(
     contacts: &mut [Contact<V>],
     law: &L,
+    materials: Materials<'_>,
     shift: Shift,
     wall_velocity: &[(V, V)],
     gravity: Option<V>,
@@ -80,7 +104,9 @@ pub(crate) fn prepare<V: Vector, S: Spin, L: ContactLaw<S>>(
         c.bias = 0.0;
         let free = bodies.local_velocity::<L>(c);
         c.active = c.gap + h * ((1.0 - theta) * u_k + theta * free.normal) <= 0.0;
-        let e = law.restitution((-u_k).max(0.0));
+        let pair = materials.pair(c);
+        c.cone = law.cone(pair);
+        let e = law.restitution(pair, (-u_k).max(0.0));
         c.bias = shift.bias(c.active, c.gap, u_k, e);
         c.free = Local {
             normal: free.normal + c.bias,

@@ -8,7 +8,8 @@
 use granular_core::{Angular, Spin, Vector};
 
 use crate::contact::{Contact, Partner};
-use crate::graph::{ContactState, CoulombCone, Local, Signorini};
+use crate::graph::{ContactState, Local, Signorini};
+use crate::jacobi::Jacobi;
 use crate::law::ContactLaw;
 use crate::local::{solve_local, solve_local_normal};
 use crate::report::StepReport;
@@ -114,7 +115,6 @@ impl<V: Vector, S: Spin> Bodies<'_, V, S> {
 pub(crate) fn sweep<V: Vector, S: Spin, L: ContactLaw<S>>(
     contacts: &mut [Contact<V>],
     order: &[usize],
-    cone: CoulombCone,
     relaxation: f64,
     bodies: &mut Bodies<'_, V, S>,
 ) -> (f64, f64) {
@@ -126,7 +126,7 @@ pub(crate) fn sweep<V: Vector, S: Spin, L: ContactLaw<S>>(
         // The velocity this contact would see without its own impulse.
         let q = u - c.w.apply(old);
         let mut new = if L::FRICTION {
-            solve_local(c.w, q, cone)
+            solve_local(c.w, q, c.cone)
         } else {
             Local {
                 normal: solve_local_normal(c.w.normal(), q.normal),
@@ -137,7 +137,7 @@ pub(crate) fn sweep<V: Vector, S: Spin, L: ContactLaw<S>>(
         if relaxation.to_bits() != 1f64.to_bits() {
             new = new * relaxation + old * (1.0 - relaxation);
             if relaxation > 1.0 {
-                new = cone.project(new);
+                new = c.cone.project(new);
             }
         }
         let dr = new - old;
@@ -159,7 +159,6 @@ pub(crate) const ROUNDOFF: f64 = 16.0 * f64::EPSILON;
 /// none.
 pub(crate) fn residual<V: Vector, S: Spin, L: ContactLaw<S>>(
     contacts: &[Contact<V>],
-    cone: CoulombCone,
     bodies: &Bodies<'_, V, S>,
 ) -> f64 {
     let (mut error, mut impulse, mut free) = (0.0, 0.0, 0.0);
@@ -167,7 +166,7 @@ pub(crate) fn residual<V: Vector, S: Spin, L: ContactLaw<S>>(
         let u = bodies.local_velocity::<L>(c);
         let rho = 1.0 / c.w.normal();
         let e = if L::FRICTION {
-            cone.residual(u, c.impulse, rho)
+            c.cone.residual(u, c.impulse, rho)
         } else {
             Signorini.residual(u.normal, c.impulse.normal, rho)
         };
@@ -223,14 +222,13 @@ pub(crate) fn predicted_penetration<V: Vector, S: Spin, L: ContactLaw<S>>(
 }
 
 /// Applies to each contact the previous step's impulse of the same pair (`warm`, sorted by
-/// key like `contacts`) times `scale`, projected onto today's cone. An impulse is a force
+/// key like `contacts`) times `scale`, projected onto the contact's cone. An impulse is a force
 /// times the step, so a step of another length starts from the old one scaled by
 /// h_new/h_old.
 pub(crate) fn warm_start<V: Vector, S: Spin, L: ContactLaw<S>>(
     contacts: &mut [Contact<V>],
     warm: &[(u64, V)],
     scale: f64,
-    cone: CoulombCone,
     bodies: &mut Bodies<'_, V, S>,
 ) {
     let mut k = 0;
@@ -239,7 +237,7 @@ pub(crate) fn warm_start<V: Vector, S: Spin, L: ContactLaw<S>>(
             k += 1;
         }
         if k < warm.len() && warm[k].0 == c.key {
-            let mut r = cone.project(Local::split(warm[k].1 * scale, c.normal));
+            let mut r = c.cone.project(Local::split(warm[k].1 * scale, c.normal));
             if !L::FRICTION {
                 r.tangent = V::ZERO;
             }
@@ -253,20 +251,19 @@ pub(crate) fn warm_start<V: Vector, S: Spin, L: ContactLaw<S>>(
 /// violation; a loaded contact slides when its slip exceeds `tolerance` × |q⁰|.
 pub(crate) fn classify<V: Vector, S: Spin, L: ContactLaw<S>>(
     contacts: &mut [Contact<V>],
-    cone: CoulombCone,
     tolerance: f64,
     bodies: &Bodies<'_, V, S>,
     report: &mut StepReport,
 ) {
     for c in contacts {
         let u = bodies.local_velocity::<L>(c);
-        c.state = cone.state(u, c.impulse, tolerance * c.free.length());
+        c.state = c.cone.state(u, c.impulse, tolerance * c.free.length());
         match c.state {
             ContactState::Open => report.open += 1,
             ContactState::Sticking => report.sticking += 1,
             ContactState::Sliding => report.sliding += 1,
         }
-        report.max_cone_violation = report.max_cone_violation.max(cone.violation(c.impulse));
+        report.max_cone_violation = report.max_cone_violation.max(c.cone.violation(c.impulse));
     }
 }
 
@@ -290,6 +287,18 @@ pub(crate) struct Stopping {
     pub theta: f64,
 }
 
+/// The sweep a solve repeats.
+#[derive(Debug)]
+pub(crate) enum Sweeper<'a, V> {
+    /// Nonlinear Gauss–Seidel in `order` (shuffled each sweep with `rng`), relaxed by ω.
+    GaussSeidel {
+        order: &'a mut [usize],
+        rng: &'a mut Option<granular_core::Xoshiro256PlusPlus>,
+    },
+    /// Damped projected Jacobi.
+    Jacobi(&'a mut Jacobi<V>),
+}
+
 /// Sweeps until the residual is below the tolerance and the predicted penetration below the
 /// depth, or the iteration cap, or a sweep that changes nothing; `Err(residual)` when the
 /// residual is not finite.
@@ -297,11 +306,9 @@ pub(crate) struct Stopping {
 /// The exact residual costs a pass over the contacts; it is evaluated only once the sweep's
 /// own change of impulse, |Δr|/scale, says the solve may have converged (a sweep that changes
 /// nothing has solved every local problem, hence the global one).
-pub(crate) fn gauss_seidel<V: Vector, S: Spin, L: ContactLaw<S>>(
+pub(crate) fn solve<V: Vector, S: Spin, L: ContactLaw<S>>(
     contacts: &mut [Contact<V>],
-    order: &mut [usize],
-    rng: &mut Option<granular_core::Xoshiro256PlusPlus>,
-    cone: CoulombCone,
+    mut sweeper: Sweeper<'_, V>,
     stop: Stopping,
     start_normal: &[f64],
     bodies: &mut Bodies<'_, V, S>,
@@ -314,10 +321,15 @@ pub(crate) fn gauss_seidel<V: Vector, S: Spin, L: ContactLaw<S>>(
         penetration: 0.0,
     };
     while out.iterations < stop.max_iterations {
-        if let Some(rng) = rng {
-            order.shuffle(rng);
-        }
-        let (change, impulse) = sweep::<V, S, L>(contacts, order, cone, stop.relaxation, bodies);
+        let (change, impulse) = match &mut sweeper {
+            Sweeper::GaussSeidel { order, rng } => {
+                if let Some(rng) = rng {
+                    order.shuffle(rng);
+                }
+                sweep::<V, S, L>(contacts, order, stop.relaxation, bodies)
+            }
+            Sweeper::Jacobi(jacobi) => jacobi.sweep::<S, L>(contacts, bodies),
+        };
         out.iterations += 1;
         let scale = impulse.max(free_scale).sqrt();
         let moved = if scale > 0.0 {
@@ -326,7 +338,7 @@ pub(crate) fn gauss_seidel<V: Vector, S: Spin, L: ContactLaw<S>>(
             change.sqrt()
         };
         if moved <= stop.tolerance || out.iterations == stop.max_iterations || !moved.is_finite() {
-            out.residual = residual::<V, S, L>(contacts, cone, bodies);
+            out.residual = residual::<V, S, L>(contacts, bodies);
             if !out.residual.is_finite() {
                 return Err(out.residual);
             }
