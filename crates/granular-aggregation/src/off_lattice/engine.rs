@@ -208,7 +208,9 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
     }
 
     /// Walks walkers until one sticks; returns where and to what. The aggregate is left
-    /// as it was: [`Self::attach`] adds the particle.
+    /// as it was: [`Self::attach`] adds the particle. Inlined into the growth loop, as
+    /// when it had no other caller than [`Self::run`] (the probes are the second).
+    #[inline(always)]
     pub fn walk<R: Rng + ?Sized>(&mut self, rng: &mut R) -> (V, u32) {
         let c = self.settings.contact;
         'walker: loop {

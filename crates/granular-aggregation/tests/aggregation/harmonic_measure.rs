@@ -4,8 +4,10 @@
 //! - Makarov's theorem: the harmonic measure of a planar boundary has information
 //!   dimension D_1 = 1 exactly. Measured here from the entropy S = −Σ p_i ln p_i of the
 //!   per-particle probabilities against ln R_g over cluster sizes (S ≈ D_1 ln(R_g/a) + c at
-//!   the fixed resolution of one particle), with the entropy module's own arithmetic, no
+//!   the fixed resolution of one particle), with the test's own arithmetic, no
 //!   granular-fractal code.
+//! - Halsey's electrostatic scaling law for DLA: D_3 = D/2, from Σ p_i³ ~ (R_g/a)^(−2D_3)
+//!   over the same clusters (estimated without bias from the counts).
 //! - The measure is positive on every particle (a DLA tree encloses nothing), so its
 //!   support is the whole cluster and has the cluster's D_0. A finite sample sees only the
 //!   particles with measure above about 1/M, so the sampled support's box-counting D_0 must
@@ -14,6 +16,18 @@
 use crate::common::{self, boxes};
 use glam::{DVec2, DVec3};
 use granular_aggregation::{AggregationError, Growth, OffLattice};
+
+/// Unbiased estimate of Σ p_i³ from hit counts: E[h(h − 1)(h − 2)] = M(M − 1)(M − 2) p³.
+fn third_moment(hits: &[u64]) -> f64 {
+    let m = hits.iter().sum::<u64>() as f64;
+    hits.iter()
+        .map(|&h| {
+            let h = h as f64;
+            h * (h - 1.0) * (h - 2.0)
+        })
+        .sum::<f64>()
+        / (m * (m - 1.0) * (m - 2.0))
+}
 
 /// Plug-in entropy −Σ p ln p of hit counts.
 fn entropy(hits: &[u64]) -> f64 {
@@ -37,9 +51,9 @@ fn information_dimension_of_the_harmonic_measure_is_one() {
     // the sampling bias of the plug-in entropy, (K − 1)/2M, is below 10⁻³ here).
     let sizes = [500, 1_000, 2_000, 4_000];
     let probes = 50_000;
-    let mut d1 = Vec::new();
+    let (mut d1, mut d3) = (Vec::new(), Vec::new());
     for seed in 0..4 {
-        let (mut x, mut y) = (Vec::new(), Vec::new());
+        let (mut x, mut y, mut z) = (Vec::new(), Vec::new(), Vec::new());
         for n in sizes {
             let model = OffLattice::<DVec2>::new(n, 1.0).unwrap().seed(900 + seed);
             let cluster = model.grow().unwrap();
@@ -48,15 +62,24 @@ fn information_dimension_of_the_harmonic_measure_is_one() {
             assert_eq!(hits.iter().sum::<u64>(), probes);
             x.push(cluster.radius_of_gyration().ln());
             y.push(entropy(&hits));
+            z.push(third_moment(&hits).ln());
         }
         d1.push(common::slope(&x, &y));
+        // Σ p³ ~ (R_g/a)^(−2 D_3).
+        d3.push(-0.5 * common::slope(&x, &z));
     }
     let (d, se) = common::mean_se(&d1);
+    let (e, se3) = common::mean_se(&d3);
     eprintln!(
-        "harmonic measure, 4 seeds × 500–4000 particles: D_1 = {d:.4} ± {se:.4} (Makarov: 1)"
+        "harmonic measure, 4 seeds × 500–4000 particles: D_1 = {d:.4} ± {se:.4} (Makarov: 1); \
+         D_3 = {e:.4} ± {se3:.4} (Halsey: D/2 = 0.855)"
     );
     assert!(se < 0.04, "D_1 = {d} ± {se}: too noisy to test");
     assert!((d - 1.0).abs() < 3.0 * se, "D_1 = {d} ± {se}");
+    // Halsey's electrostatic scaling law τ(3) = 2D_3 = D, with D = 1.71 (REFERENCES §5):
+    // the same three standard errors, the tips' large probabilities being well sampled.
+    assert!(se3 < 0.08, "D_3 = {e} ± {se3}: too noisy to test");
+    assert!((e - 0.855).abs() < 3.0 * se3, "D_3 = {e} ± {se3}");
 }
 
 #[test]
