@@ -18,6 +18,7 @@
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
 
+use clap::Parser;
 use granular::contact::Settings;
 use granular::core::{PointSet, Spinless, Spinning};
 use granular::fractal::test_fractals as tf;
@@ -31,7 +32,7 @@ use granular_benches::{BED_CONTACT_TIME, bed_law, dense_bed, hexagonal_pile};
 use granular_examples::scenes::timing::{Timing, timed};
 use granular_examples::scenes::{bouncing_ball_methods as ball, cooling, settling_pile};
 use granular_examples::svg::{Plot, Series, Style};
-use granular_examples::{Args, Report};
+use granular_examples::{Report, cli};
 
 const BEGIN: &str = "<!-- speed_vs_error:begin -->";
 const END: &str = "<!-- speed_vs_error:end -->";
@@ -72,12 +73,24 @@ fn main() {
 
 type Section = fn(&mut Output) -> Result<(), String>;
 
+/// Speed against error of every method of the workspace, section by section.
+#[derive(Debug, Parser)]
+#[command(name = "speed_vs_error")]
+struct Cli {
+    /// Rewrite the speed-against-error section of docs/performance.md with the results
+    #[arg(long)]
+    write_docs: bool,
+    /// Sections to run, comma-separated
+    #[arg(long, default_value = "events,soft,contact,aggregation,fractal,cross")]
+    only: String,
+    #[command(flatten)]
+    output: granular_examples::Output,
+}
+
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let out = args.out_dir("speed_vs_error")?;
-    let write_docs = args.flag("write-docs");
-    let only = args.string("only", "events,soft,contact,aggregation,fractal,cross");
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let out = cli.output.dir("speed_vs_error")?;
+    let (write_docs, only) = (cli.write_docs, cli.only);
     let sections: [(&str, Section); 6] = [
         ("events", events),
         ("soft", soft),
@@ -280,7 +293,7 @@ fn events(out: &mut Output) -> Result<(), String> {
          the logarithm of the knob (one event per bounce). The resting-contact remedy fires \
          when the detector does (an interval shrunk 10⁻³-fold over at least 24 bounces), so it \
          is early by the tail left then, 2e^k/(1 + e) of t_tot after k bounces: 7·10⁻⁴ at \
-         e = 0.8, 10⁻⁸ at e = 0.5 (`bouncing_ball_methods --e 0.5`).\n",
+         e = 0.8, 10⁻⁸ at e = 0.5 (`bouncing_ball_methods --restitution 0.5`).\n",
     );
     Ok(())
 }
@@ -458,7 +471,7 @@ fn aggregation(out: &mut Output) -> Result<(), String> {
             "--",
         ])
         .args([
-            "--n",
+            "--particles",
             &n.to_string(),
             "--clusters",
             &clusters.to_string(),
@@ -476,7 +489,7 @@ fn aggregation(out: &mut Output) -> Result<(), String> {
     let _ = write!(
         out.markdown,
         "\n### Aggregation: minimum step, grid depth, kill ring\n\n\
-         The `dla_speed_error` example (`--n {n} --clusters {clusters}`; the figures of the \
+         The `dla_speed_error` example (`--particles {n} --clusters {clusters}`; the figures of the \
          aggregation section above use 2·10⁴ and 16): D from R_g(N) with its standard error, \
          R_g at N, moves and CPU time per particle, and the kill ring's Kolmogorov–Smirnov \
          distance from the exact return law. Plotted: |R_g/R_g(exact) − 1| against the CPU time \

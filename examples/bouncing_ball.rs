@@ -2,7 +2,7 @@
 //! t_tot = √(2h/g)(1+e)/(1−e), which the event-driven engine detects as inelastic collapse.
 //!
 //! ```text
-//! cargo run --release --example bouncing_ball [-- --e 0.9 --h 1.0 --remedy none|tc|threshold|rest --out DIR]
+//! cargo run --release --example bouncing_ball [-- --restitution 0.9 --height 1.0 --remedy none|tc|threshold|rest --out DIR]
 //! ```
 //!
 //! Writes `bounces.csv` (simulated against analytic bounce times), `height.csv` and
@@ -10,16 +10,34 @@
 
 use std::fmt::Write as _;
 
+use clap::Parser;
 use granular::collision::PerfectSlip;
 use granular::core::Restitution;
 use granular::events::{CollapsePolicy, EventDriven, EventKind, EventsError};
 use granular::prelude::*;
 use granular::scene::wall::Plane;
 use granular_examples::svg::{Plot, Series, Style};
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli};
 
 const RADIUS: f64 = 0.01;
 const G: f64 = 9.81;
+
+/// A ball bouncing on a floor with constant restitution until inelastic collapse.
+#[derive(Debug, Parser)]
+#[command(name = "bouncing_ball")]
+struct Cli {
+    /// Restitution e of a bounce, in (0, 1]
+    #[arg(long, default_value_t = 0.9)]
+    restitution: f64,
+    /// Drop height h of the ball's lowest point above the floor (m)
+    #[arg(long, default_value_t = 1.0)]
+    height: f64,
+    /// What ends the collapse: none (fail), tc, threshold or rest
+    #[arg(long, default_value = "none")]
+    remedy: String,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -29,12 +47,9 @@ fn main() {
 }
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let e: f64 = args.get("e", 0.9)?;
-    let h: f64 = args.get("h", 1.0)?;
-    let remedy = args.string("remedy", "none");
-    let out = args.out_dir("bouncing_ball")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let (e, h, remedy) = (cli.restitution, cli.height, cli.remedy);
+    let out = cli.output.dir("bouncing_ball")?;
 
     let t0 = (2.0 * h / G).sqrt();
     let t_tot = t0 * (1.0 + e) / (1.0 - e);

@@ -16,13 +16,34 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use clap::Parser;
 use granular::prelude::*;
 use granular::scene::{Engine, ParticleInit, generate, io, observables, wall::Plane};
 use granular::soft::SoftEngine;
 use granular::soft::law::{
     CundallStrack, Frictional, LinearSpringDashpot, LinearVariant, TangentialStiffness,
 };
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli};
+
+/// The LAMMPS chute benchmark scene (44 800 spheres on a tilted floor), run with granular-soft.
+#[derive(Debug, Parser)]
+#[command(name = "chute")]
+struct Cli {
+    /// LAMMPS data file of the settled bed [default: the peer's data file; a cubic lattice if absent]
+    #[arg(long, value_name = "PATH")]
+    data: Option<PathBuf>,
+    /// Time steps of dt = 0.001 (in √(d/g))
+    #[arg(long, default_value_t = 300)]
+    steps: u64,
+    /// Verlet skin of the neighbour list (in d)
+    #[arg(long, default_value_t = 0.2)]
+    skin: f64,
+    /// Skin of the near list (in d) [default: granular::soft::DEFAULT_NEAR_SKIN × skin]
+    #[arg(long)]
+    near_skin: Option<f64>,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -63,13 +84,13 @@ fn lattice_bed() -> Result<Bed, Box<dyn std::error::Error>> {
 }
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let data = args.string("data", &default_data().display().to_string());
-    let steps: u64 = args.get("steps", 300)?;
-    let skin: f64 = args.get("skin", 0.2)?;
-    let near_skin: f64 = args.get("near-skin", granular::soft::DEFAULT_NEAR_SKIN * skin)?;
-    let out = args.out_dir("chute")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let data = cli.data.unwrap_or_else(default_data).display().to_string();
+    let (steps, skin) = (cli.steps, cli.skin);
+    let near_skin = cli
+        .near_skin
+        .unwrap_or(granular::soft::DEFAULT_NEAR_SKIN * skin);
+    let out = cli.output.dir("chute")?;
 
     let default = default_data().display().to_string();
     let (lo, hi, inits, bed) = if data == default && !std::path::Path::new(&data).exists() {

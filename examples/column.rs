@@ -1,7 +1,7 @@
 //! A resting column of N frictionless beads on a floor: impulses, penetration, iterations.
 //!
 //! ```text
-//! cargo run --release --example column [-- --n 20 --warm true|false --steps 100 --out DIR]
+//! cargo run --release --example column [-- --particles 20 --warm true|false --steps 100 --out DIR]
 //! ```
 //!
 //! At rest the contact under bead i carries the weight above it: p_i = m g h (N − i) per
@@ -11,11 +11,12 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
+use clap::{ArgAction, Parser};
 use granular::contact::{ContactDynamics, Frictionless, Partner, Settings};
 use granular::prelude::*;
 use granular::scene::Mass;
 use granular::scene::wall::Plane;
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli};
 
 const G: f64 = 9.81;
 const A: f64 = 0.5;
@@ -28,15 +29,29 @@ fn main() {
     }
 }
 
+/// A resting column of frictionless beads on a floor, solved by contact dynamics.
+#[derive(Debug, Parser)]
+#[command(name = "column")]
+struct Cli {
+    /// Beads in the column
+    #[arg(long, default_value_t = 20)]
+    particles: usize,
+    /// Warm-start each step from the previous step's impulses (true or false)
+    #[arg(long, default_value_t = true, action = ArgAction::Set)]
+    warm: bool,
+    /// Time steps
+    #[arg(long, default_value_t = 100)]
+    steps: usize,
+    #[command(flatten)]
+    output: Output,
+}
+
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let n: usize = args.get("n", 20)?;
-    let warm: bool = args.get("warm", true)?;
-    let steps: usize = args.get("steps", 100)?;
-    let out = args.out_dir("column")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let (n, warm, steps) = (cli.particles, cli.warm, cli.steps);
+    let out = cli.output.dir("column")?;
     if n == 0 {
-        return Err("--n must be at least 1".into());
+        return Err("--particles must be at least 1".into());
     }
     let started = Instant::now();
     let scene = Scene::<DVec2>::builder()

@@ -1,14 +1,14 @@
 //! Diffusion-limited aggregation: grows one cluster and writes it out.
 //!
 //! ```text
-//! cargo run --release --example dla -- --dim 2|3 --n N [--lattice] [--sticking P]
+//! cargo run --release --example dla -- --dim 2|3 --particles N [--lattice] [--sticking P]
 //!     [--substrate] [--width W] [--seed S] [--dbm ETA] [--out DIR]
 //! ```
 //!
 //! Writes `cluster.csv` (columns `x,y[,z],radius,parent` in growth order; parent −1 for the
 //! seed and for substrate contacts; `--width` is the substrate's period, by default about
 //! the deposit's height) and `cluster.png` (coloured by growth order; in 3D a
-//! projection along z, nearer particles on top), shows progress on stderr for long runs,
+//! projection along z, nearer particles on top), shows a progress bar on a terminal,
 //! `--dbm ETA` grows the dielectric breakdown model on the square lattice instead. It
 //! ends with the `name: value` block: particles, radius of gyration, D from R_g(N),
 //! seconds (wall clock; and CPU seconds, which a loaded machine does not inflate),
@@ -18,6 +18,7 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
+use clap::Parser;
 use granular::aggregation::{
     AggregationError, Cluster, DielectricBreakdown, Geometry, Growth, LatticeDla, NO_PARENT,
     OffLattice, Progress, Space,
@@ -25,7 +26,39 @@ use granular::aggregation::{
 use granular::core::Vector;
 use granular::prelude::{DVec2, DVec3};
 use granular_examples::scenes::timing::cpu_seconds;
-use granular_examples::{Args, Report, png::Image, svg::viridis};
+use granular_examples::{Output, Report, cli, png::Image, progress, svg::viridis};
+
+/// Diffusion-limited aggregation: grows one cluster and writes it out.
+#[derive(Debug, Parser)]
+#[command(name = "dla")]
+struct Cli {
+    /// Dimension, 2 or 3
+    #[arg(long, default_value_t = 2)]
+    dim: usize,
+    /// Particles (or lattice sites) of the cluster
+    #[arg(long, default_value_t = 20_000)]
+    particles: usize,
+    /// On the square (cubic) lattice instead of off-lattice
+    #[arg(long)]
+    lattice: bool,
+    /// Sticking probability per contact, in (0, 1]
+    #[arg(long, default_value_t = 1.0)]
+    sticking: f64,
+    /// Grow a deposit on a periodic substrate line (plane) instead of around a seed
+    #[arg(long)]
+    substrate: bool,
+    /// Period of the substrate (length unit: the particle radius, or the lattice spacing) [default: about the deposit's height]
+    #[arg(long)]
+    width: Option<f64>,
+    /// Random seed
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    /// Dielectric breakdown model with exponent η on the square lattice (bare: η = 1)
+    #[arg(long, value_name = "ETA", num_args = 0..=1, default_missing_value = "1.0")]
+    dbm: Option<f64>,
+    #[command(flatten)]
+    output: Output,
+}
 
 /// What the command line asks for.
 struct Options {
@@ -45,23 +78,19 @@ fn main() {
 }
 
 fn run() -> Result<(), String> {
-    let args = Args::from_env()?;
-    let dim: usize = args.get("dim", 2)?;
-    let n: usize = args.get("n", 20_000)?;
-    let lattice = args.flag("lattice");
-    let substrate = args.flag("substrate");
+    let cli = cli::parse::<Cli>();
+    let (dim, n, lattice) = (cli.dim, cli.particles, cli.lattice);
     let options = Options {
         n,
         lattice,
-        sticking: args.get("sticking", 1.0)?,
-        substrate: substrate
-            .then(|| args.get("width", default_width(dim, n, lattice)))
-            .transpose()?,
-        seed: args.get("seed", 1)?,
-        dbm: args.flag("dbm").then(|| args.get("dbm", 1.0)).transpose()?,
+        sticking: cli.sticking,
+        substrate: cli
+            .substrate
+            .then(|| cli.width.unwrap_or_else(|| default_width(dim, n, lattice))),
+        seed: cli.seed,
+        dbm: cli.dbm,
     };
-    let out = args.out_dir("dla")?;
-    args.finish()?;
+    let out = cli.output.dir("dla")?;
     match (dim, options.dbm) {
         (2, Some(eta)) => {
             let model = DielectricBreakdown::new(options.n, eta)
@@ -95,25 +124,20 @@ fn default_width(dim: usize, n: usize, lattice: bool) -> f64 {
     (if lattice { 0.5 * w } else { w }).round().max(16.0)
 }
 
-/// Runs a growth, showing progress on stderr for long runs; returns the cluster and the CPU
+/// Runs a growth with a progress bar (on a terminal); returns the cluster and the CPU
 /// seconds the growth took.
 fn timed<V: Vector>(
     grow: impl FnOnce(&mut dyn FnMut(&Progress)) -> Result<Cluster<V>, AggregationError>,
     n: usize,
 ) -> Result<(Cluster<V>, f64), String> {
-    let mut last_report = std::time::Instant::now();
-    let mut progress = |p: &Progress| {
-        // Long runs only, and not more than twice a second.
-        if n >= 200_000 && last_report.elapsed().as_secs_f64() > 0.5 {
-            last_report = std::time::Instant::now();
-            eprintln!(
-                "  {:>10} / {} particles, extent {:.0}, {:.0} particles/s",
-                p.particles, p.target, p.radius, p.rate
-            );
-        }
+    let bar = progress::bar(n as u64, "growing");
+    let mut show = |p: &Progress| {
+        bar.set_position(p.particles as u64);
+        bar.set_message(format!("extent {:.0}", p.radius));
     };
     let start = cpu_seconds();
-    let cluster = grow(&mut progress).map_err(|e| e.to_string())?;
+    let cluster = grow(&mut show).map_err(|e| e.to_string())?;
+    bar.finish_and_clear();
     Ok((cluster, cpu_seconds() - start))
 }
 
@@ -155,31 +179,31 @@ fn write_and_report<V: Vector>(cluster: &Cluster<V>, cpu: f64, out: &Path) -> Re
     let mut report = Report::new();
     report
         .line("particles", cluster.len())
-        .num("radius of gyration", cluster.radius_of_gyration(), 5)
+        .num("radius_of_gyration", cluster.radius_of_gyration(), 5)
         .line(
-            "D from R_g",
+            "gyration_dimension",
             gyration_dimension(cluster).map_or("not defined for a deposit".to_string(), |d| {
                 format!("{d:.4}")
             }),
         )
         .num("seconds", stats.seconds, 4)
-        .num("cpu seconds", cpu, 4)
+        .num("cpu_seconds", cpu, 4)
         .num(
-            "particles per second",
+            "particles_per_second",
             cluster.len() as f64 / stats.seconds,
             4,
         )
-        .num("bytes per particle", cluster.bytes_per_particle(), 4);
+        .num("bytes_per_particle", cluster.bytes_per_particle(), 4);
     if let Some(peak) = peak {
         report.num(
-            "peak resident bytes per particle",
+            "peak_resident_bytes_per_particle",
             peak as f64 / cluster.len() as f64,
             4,
         );
     }
     report
         .num(
-            "moves per particle",
+            "moves_per_particle",
             stats.steps as f64 / cluster.len() as f64,
             4,
         )

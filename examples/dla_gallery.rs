@@ -4,8 +4,8 @@
 //! by box counting and by the radius of gyration (the density profile for the deposit).
 //!
 //! ```text
-//! cargo run --release --example dla_gallery -- [--n N] [--lattice-n N] [--sticking P]
-//!     [--eden-n N] [--dbm1-n N] [--dbm2-n N] [--seed S] [--out DIR]
+//! cargo run --release --example dla_gallery -- [--particles N] [--lattice-sites N] [--sticking P]
+//!     [--eden-sites N] [--dbm1-sites N] [--dbm2-sites N] [--seed S] [--out DIR]
 //! ```
 //!
 //! Writes `<model>.png` and `dimensions.csv`; see `granular_examples::scenes::dla_gallery`.
@@ -16,5 +16,10 @@ use granular_examples::scenes::{
 };
 
 fn main() {
-    example_main("dla_gallery", Options::from_args, run);
+    example_main(
+        "dla_gallery",
+        "The gallery of random-walk growth in 2D: off-lattice and square-lattice DLA, sticking probability below one, deposition on a line, and the dielectric breakdown model with η = 0, 1, 2 — one PNG each, coloured by growth order, and each one's fractal dimension by box counting and by the radius of gyration (the density profile for the deposit).",
+        |_: &Options| Ok(()),
+        run,
+    );
 }

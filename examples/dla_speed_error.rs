@@ -2,7 +2,7 @@
 //! aggregate, the depth of the distance grids, and a kill ring instead of the exact return.
 //!
 //! ```text
-//! cargo run --release --example dla_speed_error -- [--n N] [--clusters M] [--out DIR]
+//! cargo run --release --example dla_speed_error -- [--particles N] [--clusters M] [--out DIR]
 //! ```
 //!
 //! For each setting an ensemble of 2D (and, for the minimum step, 3D) off-lattice clusters
@@ -17,13 +17,14 @@ use std::f64::consts::{PI, TAU};
 use std::fmt::Write as _;
 use std::path::Path;
 
+use clap::Parser;
 use granular::aggregation::harmonic::poisson_kernel;
 use granular::aggregation::{Cluster, Launch, OffLattice, Space, StepRule, ensemble};
 use granular::core::{Vector, rng};
 use granular::prelude::{DVec2, DVec3};
 use granular_examples::scenes::timing::cpu_seconds;
 use granular_examples::svg::{Plot, Series, Style};
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli, progress};
 
 /// Start radius of the return-law walkers, in units of the circle's radius.
 const START: f64 = 1.1;
@@ -49,14 +50,26 @@ fn main() {
     }
 }
 
+/// Speed against error of the shortcuts a DLA code can take.
+#[derive(Debug, Parser)]
+#[command(name = "dla_speed_error")]
+struct Cli {
+    /// Particles per cluster (at least 500)
+    #[arg(long, default_value_t = 5_000)]
+    particles: usize,
+    /// Clusters per setting (at least 2)
+    #[arg(long, default_value_t = 8)]
+    clusters: usize,
+    #[command(flatten)]
+    output: Output,
+}
+
 fn run() -> Result<(), String> {
-    let args = Args::from_env()?;
-    let n: usize = args.get("n", 5_000)?;
-    let clusters: usize = args.get("clusters", 8)?;
-    let out = args.out_dir("dla_speed_error")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let (n, clusters) = (cli.particles, cli.clusters);
+    let out = cli.output.dir("dla_speed_error")?;
     if n < 500 || clusters < 2 {
-        return Err("need --n ≥ 500 and --clusters ≥ 2".to_string());
+        return Err("need --particles ≥ 500 and --clusters ≥ 2".to_string());
     }
     let base = OffLattice::<DVec2>::new(n, 1.0)
         .map_err(|e| e.to_string())?
@@ -130,22 +143,22 @@ fn run() -> Result<(), String> {
     let worst_eps = rows.iter().rfind(|r| r.family == "minimum step");
     let mut report = Report::new();
     report
-        .line("particles per cluster", n)
-        .line("clusters per setting", clusters)
-        .num("reference D", reference.d, 4)
-        .num("reference D standard error", reference.d_se, 2)
+        .line("particles_per_cluster", n)
+        .line("clusters_per_setting", clusters)
+        .num("reference_d", reference.d, 4)
+        .num("reference_d_standard_error", reference.d_se, 2)
         .num(
-            "reference CPU microseconds per particle",
+            "reference_cpu_microseconds_per_particle",
             reference.cpu_us,
             3,
         );
     if let Some(r) = worst_eps {
-        report.num("D at minimum step 2a", r.d, 4);
+        report.num("d_at_minimum_step_2a", r.d, 4);
     }
     report
-        .num("kernel KS distance, exact return", exact_ks, 2)
+        .num("kernel_ks_distance_exact_return", exact_ks, 2)
         .num(
-            "kernel KS distance, kill ring 1.2",
+            "kernel_ks_distance_kill_ring",
             rows.iter().find_map(|r| r.kernel_ks).unwrap_or(f64::NAN),
             2,
         )
@@ -161,10 +174,11 @@ fn measure<V: Space>(
     clusters: usize,
     kernel_ks: Option<f64>,
 ) -> Result<Row, String> {
-    eprintln!("  {family}: {setting}");
+    let bar = progress::bar(1, &format!("{family}: {setting}"));
     let start = cpu_seconds();
     let members = ensemble(model, clusters).map_err(|e| e.to_string())?;
     let cpu = cpu_seconds() - start;
+    bar.finish_and_clear();
     let n = model.particles();
     let (d, d_se) = dimension(&members, n);
     let (rg, rg_se) = mean_se(

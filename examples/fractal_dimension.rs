@@ -22,6 +22,7 @@
 
 use std::path::Path;
 
+use clap::Parser;
 use granular::core::{PointCloud, PointSet, Vector};
 use granular::fractal::test_fractals as tf;
 use granular::fractal::{
@@ -29,7 +30,38 @@ use granular::fractal::{
 };
 use granular::prelude::{DVec2, DVec3};
 use granular_examples::svg::{Plot, Series, Style};
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli};
+
+/// Fractal dimension of a point set by box counting, sandbox, correlation function and
+/// radius of gyration.
+#[derive(Debug, Parser)]
+#[command(name = "fractal_dimension")]
+struct Cli {
+    /// Point set to measure: CSV (x,y[,z], header allowed) or XYZ
+    #[arg(long, value_name = "FILE", conflicts_with = "demo")]
+    input: Option<String>,
+    /// A built-in set: sierpinski, koch, carpet, vicsek, cantor, dust, random-dust, menger,
+    /// line, square or cube [default: sierpinski when no --input]
+    #[arg(long)]
+    demo: Option<String>,
+    /// Dimension of the --input set, 2 or 3
+    #[arg(long, default_value_t = 2)]
+    dim: usize,
+    /// Construction depth of the demo set [default: the set's own]
+    #[arg(long)]
+    depth: Option<u32>,
+    /// Particle radius A (length unit of the set): boxes overlapped by the particles count
+    #[arg(long)]
+    radius: Option<f64>,
+    /// The --input set is in growth order
+    #[arg(long)]
+    ordered: bool,
+    /// The set's similarity ratio R (a number or p/q), to fit out the log-periodic wobble
+    #[arg(long)]
+    ratio: Option<String>,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -39,27 +71,21 @@ fn main() {
 }
 
 fn run() -> Result<(), String> {
-    let args = Args::from_env()?;
-    let out = args.out_dir("fractal_dimension")?;
-    let radius: Option<f64> = match args.string("radius", "").as_str() {
-        "" => None,
-        r => Some(r.parse().map_err(|e| format!("--radius {r:?}: {e}"))?),
-    };
-    let input = args.string("input", "");
+    let cli = cli::parse::<Cli>();
+    let out = cli.output.dir("fractal_dimension")?;
+    let radius = cli.radius;
+    let input = cli.input.unwrap_or_default();
     // With neither option the example measures the Sierpinski triangle, so that it runs
     // with its defaults like every other example.
-    let demo = args.string("demo", if input.is_empty() { "sierpinski" } else { "" });
-    let dim: usize = args.get("dim", 2)?;
-    let depth: Option<u32> = match args.string("depth", "").as_str() {
-        "" => None,
-        d => Some(d.parse().map_err(|e| format!("--depth {d:?}: {e}"))?),
-    };
-    let ordered = args.flag("ordered");
-    let ratio: Option<f64> = match args.string("ratio", "").as_str() {
-        "" => None,
-        r => Some(parse_ratio(r)?),
-    };
-    args.finish()?;
+    let demo = cli.demo.unwrap_or_else(|| {
+        if input.is_empty() {
+            "sierpinski".into()
+        } else {
+            String::new()
+        }
+    });
+    let (dim, depth, ordered) = (cli.dim, cli.depth, cli.ordered);
+    let ratio: Option<f64> = cli.ratio.as_deref().map(parse_ratio).transpose()?;
     let methods = Methods::new(radius, ratio).map_err(|e| e.to_string())?;
     let mut report = Report::new();
     if !demo.is_empty() {

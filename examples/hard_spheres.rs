@@ -2,13 +2,14 @@
 //! collision virial against Carnahan–Starling (3D) or Henderson (2D), and the speed.
 //!
 //! ```text
-//! cargo run --release --example hard_spheres [-- --dim 3 --n 32000 --packing 0.30 --time 20 --e 1.0 --seed 1 --out DIR]
+//! cargo run --release --example hard_spheres [-- --dim 3 --particles 32000 --packing 0.30 --t-end 20 --restitution 1.0 --seed 1 --out DIR]
 //! ```
 //!
 //! Writes `pressure.csv` and `pressure.svg`: Z = PV/(NkT) per unit time interval.
 
 use std::fmt::Write as _;
 
+use clap::Parser;
 use granular::collision::PerfectSlip;
 use granular::core::Restitution;
 use granular::events::gas::periodic_gas;
@@ -16,7 +17,7 @@ use granular::events::{EventDriven, Stats};
 use granular::prelude::*;
 use granular::scene::{ParryVector, observables};
 use granular_examples::svg::{Plot, Series, Style};
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli, progress};
 
 fn main() {
     if let Err(e) = run() {
@@ -25,16 +26,37 @@ fn main() {
     }
 }
 
+/// Hard spheres or disks in a periodic box: collision-virial pressure and speed.
+#[derive(Debug, Parser)]
+#[command(name = "hard_spheres")]
+struct Cli {
+    /// Dimension, 2 or 3
+    #[arg(long, default_value_t = 3)]
+    dim: usize,
+    /// Number of particles
+    #[arg(long, default_value_t = 32_000)]
+    particles: usize,
+    /// Packing fraction η
+    #[arg(long, default_value_t = 0.30)]
+    packing: f64,
+    /// Simulated time (in d √(m/kT), unit diameter, mass and temperature)
+    #[arg(long, default_value_t = 20.0)]
+    t_end: f64,
+    /// Restitution e, in (0, 1]
+    #[arg(long, default_value_t = 1.0)]
+    restitution: f64,
+    /// Seed of the initial positions and velocities
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    output: Output,
+}
+
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let dim: usize = args.get("dim", 3)?;
-    let n: usize = args.get("n", 32_000)?;
-    let packing: f64 = args.get("packing", 0.30)?;
-    let time: f64 = args.get("time", 20.0)?;
-    let e: f64 = args.get("e", 1.0)?;
-    let seed: u64 = args.get("seed", 1)?;
-    let out = args.out_dir("hard_spheres")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let (dim, n, packing, time) = (cli.dim, cli.particles, cli.packing, cli.t_end);
+    let (e, seed) = (cli.restitution, cli.seed);
+    let out = cli.output.dir("hard_spheres")?;
     match dim {
         2 => simulate::<DVec2>(n, packing, time, e, seed, &out),
         3 => simulate::<DVec3>(n, packing, time, e, seed, &out),
@@ -71,15 +93,18 @@ fn simulate<V: ParryVector>(
     let mut csv = String::from("time,compressibility\n");
     let mut series = Vec::new();
     let steps = (time - warm).ceil().max(1.0) as usize;
+    let bar = progress::TimeBar::new(time, "colliding");
     for k in 1..=steps {
         let t = warm + (time - warm) * k as f64 / steps as f64;
         let s = engine.advance_to(t)?;
+        bar.set(t);
         let kt = 2.0 * s.mean_kinetic_energy() / (V::DIM * n) as f64;
         let z = s.pressure(volume, V::DIM) * volume / (n as f64 * kt);
         writeln!(csv, "{t:.6},{z:.6}")?;
         series.push((t, z));
         total.absorb(&s);
     }
+    bar.finish();
     std::fs::write(out.join("pressure.csv"), csv)?;
     let eta = packing;
     let (z_ref, reference) = if V::DIM == 3 {

@@ -2,7 +2,7 @@
 //! T₀/(1 + t/t₀)², 1/t₀ = (1 − e²) ω_E(T₀)/(2d), with the Enskog collision frequency.
 //!
 //! ```text
-//! cargo run --release --example homogeneous_cooling [-- --dim 2 --n 10000 --packing 0.1 --e 0.9 --seed 1 --out DIR]
+//! cargo run --release --example homogeneous_cooling [-- --dim 2 --particles 10000 --packing 0.1 --restitution 0.9 --seed 1 --out DIR]
 //! ```
 //!
 //! Writes `temperature.csv` and `temperature.svg` (log–log, with Haff's law). Haff's law
@@ -10,6 +10,7 @@
 
 use std::fmt::Write as _;
 
+use clap::Parser;
 use granular::collision::PerfectSlip;
 use granular::core::Restitution;
 use granular::events::EventDriven;
@@ -17,7 +18,7 @@ use granular::events::gas::periodic_gas;
 use granular::prelude::*;
 use granular::scene::{ParryVector, observables};
 use granular_examples::svg::{Plot, Series, Style};
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli, progress};
 
 fn main() {
     if let Err(e) = run() {
@@ -26,15 +27,39 @@ fn main() {
     }
 }
 
+/// Homogeneous cooling of an inelastic gas against Haff's law.
+#[derive(Debug, Parser)]
+#[command(name = "homogeneous_cooling")]
+struct Cli {
+    /// Dimension, 2 or 3
+    #[arg(long, default_value_t = 2)]
+    dim: usize,
+    /// Number of particles
+    #[arg(long, default_value_t = 10_000)]
+    particles: usize,
+    /// Packing fraction η
+    #[arg(long, default_value_t = 0.1)]
+    packing: f64,
+    /// Restitution e, in (0, 1)
+    #[arg(long, default_value_t = 0.9)]
+    restitution: f64,
+    /// Seed of the initial gas
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    output: Output,
+}
+
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let dim: usize = args.get("dim", 2)?;
-    let n: usize = args.get("n", 10_000)?;
-    let packing: f64 = args.get("packing", 0.1)?;
-    let e: f64 = args.get("e", 0.9)?;
-    let seed: u64 = args.get("seed", 1)?;
-    let out = args.out_dir("homogeneous_cooling")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let (dim, n, packing, e, seed) = (
+        cli.dim,
+        cli.particles,
+        cli.packing,
+        cli.restitution,
+        cli.seed,
+    );
+    let out = cli.output.dir("homogeneous_cooling")?;
     match dim {
         2 => cool::<DVec2>(n, packing, e, seed, &out),
         3 => cool::<DVec3>(n, packing, e, seed, &out),
@@ -75,9 +100,11 @@ fn cool<V: ParryVector>(
     let mut worst_to_t0: f64 = 0.0;
     let samples = 60;
     // Logarithmic sampling from 0.01 t₀ to 3 t₀.
+    let bar = progress::bar(samples as u64 + 1, "cooling");
     for k in 0..=samples {
         let t = 0.01 * t0 * 300f64.powf(f64::from(k) / f64::from(samples));
         engine.advance_to(t)?;
+        bar.inc(1);
         let temp = observables::granular_temperature(engine.scene().particles());
         let h = temp0 / (1.0 + t / t0).powi(2);
         if t <= t0 {

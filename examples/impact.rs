@@ -18,6 +18,7 @@
 
 use std::io::Write;
 
+use clap::Parser;
 use granular::prelude::*;
 use granular::scene::Material;
 use granular::soft::VelocityVerlet;
@@ -26,7 +27,54 @@ use granular::soft::law::{
     CundallStrack, Frictional, Hertz, HertzKuwabaraKono, LinearSpringDashpot, LinearVariant,
     NormalLaw, PairProperties, TangentialStiffness,
 };
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli};
+
+/// One impact, measured: the Chung & Ooi harness and a contact-law calculator.
+#[derive(Debug, Parser)]
+#[command(name = "impact")]
+struct Cli {
+    /// Contact law: hooke, hertz or hertz-damped
+    #[arg(long, default_value = "hertz")]
+    law: String,
+    /// Young's modulus E (Pa)
+    #[arg(long, default_value_t = 48e9)]
+    young: f64,
+    /// Poisson ratio ν
+    #[arg(long, default_value_t = 0.2)]
+    poisson: f64,
+    /// Density ρ (kg/m³)
+    #[arg(long, default_value_t = 2800.0)]
+    density: f64,
+    /// Radius R of the striking sphere (m)
+    #[arg(long, default_value_t = 0.01)]
+    radius: f64,
+    /// Radius of the sphere at rest (m) [default: --radius]
+    #[arg(long)]
+    radius2: Option<f64>,
+    /// A rigid plane instead of the second sphere
+    #[arg(long)]
+    wall: bool,
+    /// Relative impact speed V (m/s)
+    #[arg(long, default_value_t = 20.0)]
+    speed: f64,
+    /// Impact angle from the normal (degrees)
+    #[arg(long, default_value_t = 0.0)]
+    angle: f64,
+    /// Spin W of the striking sphere (rad/s)
+    #[arg(long, default_value_t = 0.0)]
+    spin: f64,
+    /// Normal restitution e, in (0, 1]
+    #[arg(long, default_value_t = 1.0)]
+    restitution: f64,
+    /// Coulomb friction μ (0: no tangential force)
+    #[arg(long, default_value_t = 0.0)]
+    friction: f64,
+    /// Time steps per contact time
+    #[arg(long, default_value_t = 200.0)]
+    dt_fraction: f64,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -36,22 +84,25 @@ fn main() {
 }
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let law = args.string("law", "hertz");
-    let young: f64 = args.get("young", 48e9)?;
-    let poisson: f64 = args.get("poisson", 0.2)?;
-    let density: f64 = args.get("density", 2800.0)?;
-    let radius: f64 = args.get("radius", 0.01)?;
-    let radius2: f64 = args.get("radius2", radius)?;
-    let wall = args.flag("wall");
-    let speed: f64 = args.get("speed", 20.0)?;
-    let angle: f64 = args.get("angle", 0.0)?;
-    let spin: f64 = args.get("spin", 0.0)?;
-    let restitution: f64 = args.get("restitution", 1.0)?;
-    let friction: f64 = args.get("friction", 0.0)?;
-    let fraction: f64 = args.get("dt-fraction", 200.0)?;
-    let out = args.out_dir("impact")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let out = cli.output.dir("impact")?;
+    let Cli {
+        law,
+        young,
+        poisson,
+        density,
+        radius,
+        radius2,
+        wall,
+        speed,
+        angle,
+        spin,
+        restitution,
+        friction,
+        dt_fraction: fraction,
+        ..
+    } = cli;
+    let radius2 = radius2.unwrap_or(radius);
 
     let material = Material::new(density, young, poisson, restitution)?;
     let th = angle.to_radians();
@@ -100,8 +151,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             )?
         }
         "hooke" => {
-            let tc = hertz
-                .contact_time(&pair, vn)
+            let tc = NormalLaw::contact_time(&hertz, &pair, vn)
                 .ok_or("no contact time at zero normal speed")?;
             let linear = LinearSpringDashpot::from_restitution(
                 restitution,

@@ -1,7 +1,7 @@
 //! A disk or a sphere released on an incline: rolling or slipping, against theory.
 //!
 //! ```text
-//! cargo run --release --example incline [-- --theta 30 --mu 0.2 --shape disk|sphere --out DIR]
+//! cargo run --release --example incline [-- --theta 30 --friction 0.2 --shape disk|sphere --out DIR]
 //! ```
 //!
 //! A body of inertia factor q rolls without slip at a = g sin θ/(1 + q) iff
@@ -11,15 +11,33 @@
 use std::fmt::Write as _;
 use std::time::Instant;
 
+use clap::Parser;
 use granular::contact::{ContactDynamics, ContactState, Frictional, Settings};
 use granular::core::{InertiaFactor, Spinning};
 use granular::prelude::*;
 use granular::scene::wall::{ParryVector, Plane};
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli};
 
 const G: f64 = 9.81;
 const RADIUS: f64 = 0.05;
 const DURATION: f64 = 1.0;
+
+/// A disk or a sphere released on an incline: rolling or slipping, against theory.
+#[derive(Debug, Parser)]
+#[command(name = "incline")]
+struct Cli {
+    /// Incline angle θ (degrees)
+    #[arg(long, default_value_t = 30.0)]
+    theta: f64,
+    /// Coulomb friction μ between body and incline
+    #[arg(long, default_value_t = 0.2)]
+    friction: f64,
+    /// Body: disk or sphere
+    #[arg(long, default_value = "disk")]
+    shape: String,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -29,12 +47,9 @@ fn main() {
 }
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let theta_deg: f64 = args.get("theta", 30.0)?;
-    let mu: f64 = args.get("mu", 0.2)?;
-    let shape = args.string("shape", "disk");
-    let out = args.out_dir("incline")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let (theta_deg, mu, shape) = (cli.theta, cli.friction, cli.shape);
+    let out = cli.output.dir("incline")?;
     let started = Instant::now();
     let (measured, csv, state) = match shape.as_str() {
         "disk" => roll::<DVec2>(theta_deg, mu)?,

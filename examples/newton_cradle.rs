@@ -1,7 +1,7 @@
 //! Newton's cradle by event-driven, contact dynamics and soft (Hertz and linear) contacts.
 //!
 //! ```text
-//! cargo run --release --example newton_cradle -- [--balls 3] [--restitution 1] [--speed 0.5]
+//! cargo run --release --example newton_cradle -- [--particles 3] [--restitution 1] [--speed 0.5]
 //!     [--radius 0.0125] [--young 200e9] [--poisson 0.3] [--density 7850]
 //!     [--steps-per-contact 1000] [--out DIR]
 //! ```
@@ -16,5 +16,10 @@ use granular_examples::scenes::{
 };
 
 fn main() {
-    example_main("newton_cradle", Options::from_args, run);
+    example_main(
+        "newton_cradle",
+        "Newton's cradle by event-driven, contact dynamics and soft (Hertz and linear) contacts.",
+        Options::validate,
+        run,
+    );
 }

@@ -3,8 +3,8 @@
 //! measurement).
 //!
 //! ```text
-//! cargo run --release --example pile [-- --method contact|soft|both --n 600 --mu 0.5
-//!     --columns 0 --t-max 150 --h 0.01 --tolerance 1e-3 --correction 1e-6 --young 1e5
+//! cargo run --release --example pile [-- --method contact|soft|both --particles 600 --friction 0.5
+//!     --columns 0 --t-end 150 --contact-step 0.01 --tolerance 1e-3 --correction 1e-6 --young 1e5
 //!     --restitution 0.5 --snapshot-every 5 --seed 1 --out DIR]
 //! ```
 //!
@@ -18,5 +18,10 @@ use granular_examples::scenes::{
 };
 
 fn main() {
-    example_main("pile", Options::from_args, run);
+    example_main(
+        "pile",
+        "A heap poured onto a rough floor by contact dynamics and by soft Hertz–Mindlin contacts, with its angle of repose.",
+        Options::validate,
+        run,
+    );
 }

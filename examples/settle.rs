@@ -1,7 +1,7 @@
 //! A 3D bed of frictional spheres settling in a box under gravity, with VTK snapshots.
 //!
 //! ```text
-//! cargo run --release --example settle [-- --particles 1000 --time 8 --snapshots 6 --out DIR --seed S]
+//! cargo run --release --example settle [-- --particles 1000 --t-end 8 --snapshots 6 --out DIR --seed S]
 //! ```
 //!
 //! Spheres of diameter 1 start as a loose random gas in a tall box and fall; contacts are a
@@ -11,6 +11,7 @@
 
 use std::time::Instant;
 
+use clap::Parser;
 use granular::core::rng;
 use granular::prelude::*;
 use granular::scene::{Engine, generate, io, observables, wall::AxisBox};
@@ -18,7 +19,27 @@ use granular::soft::SoftEngine;
 use granular::soft::law::{
     CundallStrack, Frictional, LinearSpringDashpot, LinearVariant, TangentialStiffness,
 };
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli, progress};
+
+/// A 3D bed of frictional spheres settling in a box under gravity, with VTK snapshots.
+#[derive(Debug, Parser)]
+#[command(name = "settle")]
+struct Cli {
+    /// Number of spheres (diameter 1)
+    #[arg(long, default_value_t = 1000)]
+    particles: usize,
+    /// Simulated time (s; diameter 1 m, g = 9.81 m/s²)
+    #[arg(long, default_value_t = 8.0)]
+    t_end: f64,
+    /// VTK snapshots over the run
+    #[arg(long, default_value_t = 6)]
+    snapshots: usize,
+    /// Seed of the initial gas
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -28,13 +49,9 @@ fn main() {
 }
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let count: usize = args.get("particles", 1000)?;
-    let t_end: f64 = args.get("time", 8.0)?;
-    let snapshots: usize = args.get("snapshots", 6)?;
-    let seed: u64 = args.get("seed", 1)?;
-    let out = args.out_dir("settle")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let (count, t_end, snapshots, seed) = (cli.particles, cli.t_end, cli.snapshots, cli.seed);
+    let out = cli.output.dir("settle")?;
     let started = Instant::now();
 
     // A 10 × 10 base, tall enough to hold the gas at packing fraction 0.15.
@@ -61,8 +78,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let mut engine =
         SoftEngine::builder(scene, Frictional::new(normal, tangential), 0.02 / 30.0).build()?;
     let mut rebuilds = 0;
+    let bar = progress::TimeBar::new(t_end, "settling");
     for k in 1..=snapshots.max(1) {
         let stats = engine.advance_to(t_end * k as f64 / snapshots.max(1) as f64)?;
+        bar.set(engine.time());
         rebuilds += stats.rebuilds;
         io::write_vtk_file(
             engine.scene().particles(),
@@ -70,6 +89,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             &out.join(format!("settle_{k}.vtk")),
         )?;
     }
+    bar.finish();
     let p = engine.scene().particles();
     let n = p.len();
     let top = p

@@ -3,7 +3,7 @@
 //! ```text
 //! cargo run --release --example shear_cell -- [--boundary lees-edwards|walls] [--law linear|hertz]
 //!     [--packing 0.7] [--shear-rate 1] [--restitution 0.8] [--friction 0.5]
-//!     [--particles 1000] [--time 40] [--transient 10] [--contact-time 0.005] [--bins 16]
+//!     [--particles 1000] [--t-end 40] [--transient 10] [--contact-time 0.005] [--bins 16]
 //!     [--bagnold true|false] [--seed 1] [--out DIR]
 //! ```
 //!
@@ -19,5 +19,10 @@ use granular_examples::scenes::{
 };
 
 fn main() {
-    example_main("shear_cell", Options::from_args, run);
+    example_main(
+        "shear_cell",
+        "2D Couette shear of frictional soft disks: Lees–Edwards or rough walls.",
+        Options::validate,
+        run,
+    );
 }

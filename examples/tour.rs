@@ -15,6 +15,7 @@ use std::error::Error;
 use std::path::Path;
 use std::time::Instant;
 
+use clap::Parser;
 use granular::collision::PerfectSlip;
 use granular::core::Restitution;
 use granular::events::EventDriven;
@@ -22,7 +23,7 @@ use granular::events::gas::periodic_gas;
 use granular::fractal::{BoxCounting, Correlation, Estimator, Sandbox, test_fractals};
 use granular::prelude::*;
 use granular_examples::scenes;
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli, progress};
 
 /// One stop of the tour.
 struct Stop {
@@ -116,9 +117,9 @@ fn stops() -> Vec<Stop> {
             name: "vibrated_bed",
             methods: "event-driven",
             headline: &[
-                "Gamma = A w^2/g",
-                "mean temperature",
-                "decay length / (T_z/(m g))",
+                "gamma",
+                "mean_temperature",
+                "decay_length_over_tz_over_mg",
                 "Enskog pressure / weight above",
             ],
             run: |out| {
@@ -144,9 +145,9 @@ fn stops() -> Vec<Stop> {
             name: "dla_gallery",
             methods: "aggregation",
             headline: &[
-                "off_lattice D by box counting",
-                "off_lattice D by radius of gyration",
-                "dbm_eta2 D by box counting",
+                "off_lattice_d_box_counting",
+                "off_lattice_d_radius_of_gyration",
+                "dbm_eta2_d_box_counting",
             ],
             run: |out| {
                 use scenes::dla_gallery::{Options, run};
@@ -173,16 +174,25 @@ fn main() {
     }
 }
 
+/// The tour: a short run of every scene of the workspace, with one summary table.
+#[derive(Debug, Parser)]
+#[command(name = "tour")]
+struct Cli {
+    #[command(flatten)]
+    output: Output,
+}
+
 /// Runs every stop; `Ok(false)` if one of them failed.
 fn tour() -> Result<bool, Box<dyn Error>> {
-    let args = Args::from_env()?;
-    let out = args.out_dir("tour")?;
-    args.finish()?;
+    let out = cli::parse::<Cli>().output.dir("tour")?;
     let started = Instant::now();
     let mut rows = Vec::new();
     let mut closing = Report::new();
     let mut all_ok = true;
-    for stop in stops() {
+    let stops = stops();
+    let bar = progress::bar(stops.len() as u64, "tour");
+    for stop in stops {
+        bar.set_message(stop.name);
         let dir = out.join(stop.name);
         std::fs::create_dir_all(&dir)?;
         let t0 = Instant::now();
@@ -212,7 +222,9 @@ fn tour() -> Result<bool, Box<dyn Error>> {
         };
         closing.num(&format!("{}.seconds", stop.name), seconds, 3);
         rows.push((stop.name, stop.methods, summary, seconds));
+        bar.inc(1);
     }
+    bar.finish_and_clear();
     print_table(&rows);
     closing
         .num("total_seconds", started.elapsed().as_secs_f64(), 3)

@@ -3,8 +3,8 @@
 //! dilute top and the hydrostatic balance.
 //!
 //! ```text
-//! cargo run --release --example vibrated_bed -- [--n N] [--width W] [--e E] [--e-wall E]
-//!     [--amplitude A] [--frequency F] [--time T] [--transient T0] [--tc TC] [--walls]
+//! cargo run --release --example vibrated_bed -- [--particles N] [--width W] [--restitution E] [--wall-restitution E]
+//!     [--amplitude A] [--frequency F] [--t-end T] [--transient T0] [--tc-duration TC] [--side-walls]
 //!     [--seed S] [--out DIR]
 //! ```
 //!
@@ -17,5 +17,10 @@ use granular_examples::scenes::{
 };
 
 fn main() {
-    example_main("vibrated_bed", Options::from_args, run);
+    example_main(
+        "vibrated_bed",
+        "A vibro-fluidised bed of inelastic disks on a sinusoidally vibrating plate, event by event: density and granular temperature against height, the barometric decay of the dilute top and the hydrostatic balance.",
+        Options::validate,
+        run,
+    );
 }

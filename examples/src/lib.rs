@@ -1,14 +1,12 @@
-//! Support shared by the examples of the `granular` workspace: command-line options,
-//! the closing block of `name: value` lines, SVG plots and PNG images.
-//!
-//! Kept dependency-free on purpose: the examples should read like physics, not like
-//! plumbing, and should build on a fresh machine without extra crates.
+//! Support shared by the examples of the `granular` workspace: command-line options
+//! (clap), the closing block of `name: value` lines, progress bars, SVG plots and PNG images.
 
-pub mod args;
+pub mod cli;
 pub mod png;
+pub mod progress;
 pub mod report;
 pub mod scenes;
 pub mod svg;
 
-pub use args::Args;
+pub use cli::Output;
 pub use report::Report;

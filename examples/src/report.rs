@@ -15,8 +15,11 @@ impl Report {
         Self::default()
     }
 
-    /// Adds a line.
+    /// Adds a line. `name` is a snake_case key (lower-case letters, digits and `_`, see
+    /// [`is_snake_case`]), so
+    /// that scripts can read the block; debug builds (and so the tests) check it.
     pub fn line(&mut self, name: &str, value: impl Display) -> &mut Self {
+        debug_assert!(is_snake_case(name), "report key {name:?} is not snake_case");
         self.lines.push((name.to_string(), value.to_string()));
         self
     }
@@ -56,6 +59,40 @@ impl Report {
     }
 }
 
+/// True for a snake_case key: lower-case ASCII letters, digits and single `_` between
+/// words, starting with a letter; a `.` may join such keys (`scene.key`, the tour's).
+#[must_use]
+pub fn is_snake_case(name: &str) -> bool {
+    name.split('.').all(is_snake_word)
+}
+
+/// `text` as a snake_case key: lower-case, every run of other characters one `_`
+/// ("box counting (all scales)" → "box_counting_all_scales").
+#[must_use]
+pub fn snake_key(text: &str) -> String {
+    let mut key = String::with_capacity(text.len());
+    for c in text.chars() {
+        if c.is_ascii_alphanumeric() {
+            key.push(c.to_ascii_lowercase());
+        } else if !key.is_empty() && !key.ends_with('_') {
+            key.push('_');
+        }
+    }
+    while key.ends_with('_') {
+        key.pop();
+    }
+    key
+}
+
+fn is_snake_word(name: &str) -> bool {
+    name.starts_with(|c: char| c.is_ascii_lowercase())
+        && !name.ends_with('_')
+        && !name.contains("__")
+        && name
+            .chars()
+            .all(|c| c.is_ascii_lowercase() || c.is_ascii_digit() || c == '_')
+}
+
 /// `value` with `digits` significant digits, in plain or scientific notation as fits.
 #[must_use]
 pub fn format_sig(value: f64, digits: usize) -> String {
@@ -86,5 +123,40 @@ mod tests {
         assert_eq!(r.get("time"), Some("0.500"));
         assert_eq!(r.get("pressure"), None);
         assert_eq!(r.lines().len(), 2);
+    }
+
+    #[test]
+    fn text_becomes_a_snake_key() {
+        assert_eq!(
+            snake_key("box counting (all scales)"),
+            "box_counting_all_scales"
+        );
+        assert_eq!(snake_key("Radius of gyration"), "radius_of_gyration");
+        assert!(is_snake_case(&snake_key("density profile")));
+    }
+
+    #[test]
+    fn keys_are_snake_case() {
+        for good in [
+            "particles",
+            "t_end",
+            "d_2d",
+            "energy_change_j",
+            "pile.angle_deg",
+        ] {
+            assert!(is_snake_case(good), "{good}");
+        }
+        for bad in [
+            "Gamma",
+            "wall seconds",
+            "decay/length",
+            "_x",
+            "x_",
+            "a__b",
+            "2d",
+            "",
+        ] {
+            assert!(!is_snake_case(bad), "{bad}");
+        }
     }
 }

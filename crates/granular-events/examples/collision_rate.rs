@@ -1,6 +1,8 @@
 //! Collisions per CPU-second of the elastic hard-sphere gas (packing 0.30, periodic cube,
 //! melted from fcc), for profiling: `cargo run --release -p granular-events --example
-//! collision_rate -- K COLLISIONS [EVERY] [MELT]` with N = 4K³ (default K = 20, N = 32 000),
+//! collision_rate -- --cells K --collisions C [--renumber-every EVERY] [--melt MELT]` (or
+//! positionally, `K C [EVERY] [MELT]`, as `benches/side_by_side.sh` runs older builds too)
+//! with N = 4K³ (default K = 20, N = 32 000),
 //! renumbering in cell order every EVERY collisions per particle (default 10; `inf`: only
 //! at the start, `off`: never, `shuffled`: never, numbered at random) after MELT collisions
 //! per particle (default 3). Several EVERY separated by commas are compared interleaved in
@@ -10,6 +12,7 @@
 
 use std::time::Duration;
 
+use clap::Parser;
 use glam::DVec3;
 use granular_collision::PerfectSlip;
 use granular_core::Restitution;
@@ -17,12 +20,9 @@ use granular_events::EventDriven;
 use granular_events::gas::lattice_gas;
 use granular_scene::Engine;
 
-/// Time this thread has spent on a CPU (0 where the kernel does not say).
+/// Time this thread has spent on a CPU (0 where the system has no thread CPU clock).
 fn on_cpu() -> Duration {
-    std::fs::read_to_string("/proc/thread-self/schedstat")
-        .ok()
-        .and_then(|t| t.split_whitespace().next()?.parse().ok())
-        .map_or(Duration::ZERO, Duration::from_nanos)
+    cpu_time::ThreadTime::try_now().map_or(Duration::ZERO, |t| t.as_duration())
 }
 
 /// The elastic gas of the probe.
@@ -75,18 +75,43 @@ fn gas(k: usize, every: &str, melt: f64) -> Result<Gas, Box<dyn std::error::Erro
     Ok(engine)
 }
 
+/// Collisions per CPU second of the elastic hard-sphere gas (packing 0.30, N = 4K³).
+///
+/// Each quantity is given by name or, in the same order, positionally.
+#[derive(Debug, Parser)]
+#[command(name = "collision_rate")]
+struct Cli {
+    /// fcc cells K per side of the periodic cube (N = 4K³) [default: 20]
+    #[arg(long, value_name = "K", conflicts_with = "k")]
+    cells: Option<usize>,
+    /// Collisions measured [default: 1000000]
+    #[arg(long, value_name = "C", conflicts_with = "c")]
+    collisions: Option<u64>,
+    /// Collisions per particle between renumberings in cell order; several separated by
+    /// commas are compared interleaved; `inf`: only at the start; `off`: never (the
+    /// lattice's order); `shuffled`: numbered at random, never renumbered [default: 10]
+    #[arg(long, value_name = "EVERY", conflicts_with = "e")]
+    renumber_every: Option<String>,
+    /// Collisions per particle before measuring (3 melt the lattice) [default: 3]
+    #[arg(long, value_name = "MELT", conflicts_with = "m")]
+    melt: Option<f64>,
+    #[arg(value_name = "K", hide = true)]
+    k: Option<usize>,
+    #[arg(value_name = "C", hide = true)]
+    c: Option<u64>,
+    #[arg(value_name = "EVERY", hide = true)]
+    e: Option<String>,
+    #[arg(value_name = "MELT", hide = true)]
+    m: Option<f64>,
+}
+
 fn main() -> Result<(), Box<dyn std::error::Error>> {
-    let mut args = std::env::args().skip(1);
-    let k: usize = args.next().map_or(Ok(20), |a| a.parse())?;
-    let collisions: u64 = args.next().map_or(Ok(1_000_000), |a| a.parse())?;
-    // Collisions per particle between renumberings in cell order, several separated by
-    // commas to compare them interleaved in one process; `off`: none, not even at the
-    // start (the lattice's own order); `shuffled`: numbered at random and never renumbered.
-    let every = args.next().unwrap_or_else(|| "10".into());
+    let cli = Cli::parse();
+    let k = cli.cells.or(cli.k).unwrap_or(20);
+    let collisions = cli.collisions.or(cli.c).unwrap_or(1_000_000);
+    let every = cli.renumber_every.or(cli.e).unwrap_or_else(|| "10".into());
     let configs: Vec<&str> = every.split(',').collect();
-    // Collisions per particle before measuring: 3 melt the lattice; more let the
-    // particles diffuse away from the order of the start.
-    let melt: f64 = args.next().map_or(Ok(3.0), |a| a.parse())?;
+    let melt = cli.melt.or(cli.m).unwrap_or(3.0);
     let mut engines = configs
         .iter()
         .map(|e| gas(k, e, melt))

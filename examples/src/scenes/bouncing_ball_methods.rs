@@ -38,35 +38,45 @@ use granular::soft::law::{
 };
 
 use super::timing::{Timing, timed};
+use crate::Report;
 use crate::svg::{Plot, Series, Style};
-use crate::{Args, Report};
 
 /// The ball's mass; every result is independent of it.
 const MASS: f64 = 1.0;
 
 /// Options of the scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct Options {
     /// Restitution e, in (0, 1).
+    #[arg(long = "restitution", default_value_t = Options::default().e)]
     pub e: f64,
     /// Drop height h of the ball's lowest point above the floor.
+    #[arg(long = "height", default_value_t = Options::default().h)]
     pub h: f64,
     /// Gravity g.
+    #[arg(long = "gravity", default_value_t = Options::default().g)]
     pub g: f64,
     /// Ball radius.
+    #[arg(long, default_value_t = Options::default().radius)]
     pub radius: f64,
     /// Duration t_c of the TC model, in units of t₀ = √(2h/g).
+    #[arg(long = "tc-duration", default_value_t = Options::default().tc)]
     pub tc: f64,
     /// Contact time of the soft laws at the first impact speed, in units of t₀.
+    #[arg(long = "contact-time", default_value_t = Options::default().soft_contact_time)]
     pub soft_contact_time: f64,
     /// Soft time steps per contact time.
+    #[arg(long, default_value_t = Options::default().steps_per_contact)]
     pub steps_per_contact: f64,
     /// Moreau–Jean time step, in units of t₀.
+    #[arg(long, default_value_t = Options::default().contact_step)]
     pub contact_step: f64,
     /// Height δ/h above which the ball counts as in flight (the rest rule of the soft laws
     /// and of contact dynamics).
+    #[arg(long, default_value_t = Options::default().rest_height)]
     pub rest_height: f64,
     /// Points per trajectory in the SVG and the CSV.
+    #[arg(long, default_value_t = Options::default().samples)]
     pub samples: usize,
 }
 
@@ -100,28 +110,6 @@ impl Options {
         }
     }
 
-    /// Reads `--e --h --g --radius --tc --soft-contact-time --steps-per-contact
-    /// --contact-step --rest-height --samples` on top of `base`.
-    ///
-    /// # Errors
-    /// A value that does not parse or is out of range, naming the option.
-    pub fn from_args(args: &Args, base: Self) -> Result<Self, String> {
-        let o = Self {
-            e: args.get("e", base.e)?,
-            h: args.get("h", base.h)?,
-            g: args.get("g", base.g)?,
-            radius: args.get("radius", base.radius)?,
-            tc: args.get("tc", base.tc)?,
-            soft_contact_time: args.get("soft-contact-time", base.soft_contact_time)?,
-            steps_per_contact: args.get("steps-per-contact", base.steps_per_contact)?,
-            contact_step: args.get("contact-step", base.contact_step)?,
-            rest_height: args.get("rest-height", base.rest_height)?,
-            samples: args.get("samples", base.samples)?,
-        };
-        o.validate()?;
-        Ok(o)
-    }
-
     /// Checks every option.
     ///
     /// # Errors
@@ -129,18 +117,18 @@ impl Options {
     pub fn validate(&self) -> Result<(), String> {
         if !(self.e > 0.0 && self.e < 1.0) {
             return Err(format!(
-                "--e {}: the restitution must lie in (0, 1) for the ball to come to rest",
+                "--restitution {}: the restitution must lie in (0, 1) for the ball to come to rest",
                 self.e
             ));
         }
         // Soft contacts too slow for the steps, or too long for the first flight, would
         // no longer be the scene the analytic time to rest describes.
         let positive = [
-            ("h", self.h, f64::INFINITY),
-            ("g", self.g, f64::INFINITY),
+            ("height", self.h, f64::INFINITY),
+            ("gravity", self.g, f64::INFINITY),
             ("radius", self.radius, f64::INFINITY),
-            ("tc", self.tc, 0.1),
-            ("soft-contact-time", self.soft_contact_time, 0.1),
+            ("tc-duration", self.tc, 0.1),
+            ("contact-time", self.soft_contact_time, 0.1),
             ("steps-per-contact", self.steps_per_contact, 1e5),
             ("contact-step", self.contact_step, 0.1),
             ("rest-height", self.rest_height, 0.1),
@@ -415,10 +403,8 @@ pub fn soft_hertz(o: &Options, tc: f64, steps: f64) -> Result<Outcome, String> {
 fn kuwabara_kono_law(o: &Options, tc: f64) -> Result<HertzKuwabaraKono, String> {
     let pair = PairProperties::wall(MASS, o.radius);
     let v0 = o.impact_speed();
-    let unit = Hertz::new(1.0)
-        .map_err(|e| e.to_string())?
-        .contact_time(&pair, v0)
-        .ok_or("no Hertz contact time")?;
+    let unit_law = Hertz::new(1.0).map_err(|e| e.to_string())?;
+    let unit = NormalLaw::contact_time(&unit_law, &pair, v0).ok_or("no Hertz contact time")?;
     let young = (unit / tc).powf(2.5);
     HertzKuwabaraKono::fitted(young, &pair, o.e, v0).map_err(|e| e.to_string())
 }
@@ -442,7 +428,7 @@ pub fn kuwabara_kono_time_to_rest(o: &Options, tc: f64) -> Result<f64, String> {
     let (mut t, mut v) = (o.fall_time(), o.impact_speed());
     let mut touchdown = t;
     for _ in 0..100_000 {
-        let h = law.contact_time(&pair, v).unwrap_or(tc) / 4000.0;
+        let h = NormalLaw::contact_time(&law, &pair, v).unwrap_or(tc) / 4000.0;
         let (mut x, mut u, mut s) = (0.0f64, v, 0.0);
         loop {
             let (k1x, k1u) = (u, accel(x, u));
@@ -764,6 +750,7 @@ pub fn run(options: &Options, out: &Path) -> Result<Report, Box<dyn std::error::
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cli::scene_options;
 
     #[test]
     fn delta_rule_series_is_the_geometric_series_cut_at_delta() {
@@ -830,12 +817,12 @@ mod tests {
 
     #[test]
     fn bad_options_are_refused_with_their_value() {
-        let args = Args::parse(["--e", "1"].into_iter().map(String::from)).unwrap();
-        let err = Options::from_args(&args, Options::default()).unwrap_err();
-        assert!(err.contains("--e 1"), "{err}");
-        let args = Args::parse(["--h", "-2"].into_iter().map(String::from)).unwrap();
-        assert!(Options::from_args(&args, Options::default()).is_err());
-        let args = Args::parse(["--steps-per-contact", "2"].into_iter().map(String::from)).unwrap();
-        assert!(Options::from_args(&args, Options::default()).is_err());
+        let parse = |words: &[&str]| scene_options(words, Options::validate);
+        let err = parse(&["--restitution", "1"]).unwrap_err();
+        assert!(err.contains("--restitution 1"), "{err}");
+        let err = parse(&["--height", "-2"]).unwrap_err();
+        assert!(err.contains("--height -2"), "{err}");
+        assert!(parse(&["--steps-per-contact", "2"]).is_err());
+        assert!(parse(&[]).is_ok());
     }
 }

@@ -24,29 +24,38 @@ use granular::soft::SoftEngine;
 use granular::soft::law::{LinearSpringDashpot, LinearVariant};
 
 use super::timing::{Timing, timed};
+use crate::Report;
 use crate::svg::{Plot, Series, Style};
-use crate::{Args, Report};
 
 /// Options of the scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct Options {
     /// Number of disks.
+    #[arg(long = "particles", default_value_t = Options::default().n)]
     pub n: usize,
     /// Packing fraction η.
+    #[arg(long, default_value_t = Options::default().packing)]
     pub packing: f64,
     /// Restitution e, in (0, 1).
+    #[arg(long = "restitution", default_value_t = Options::default().e)]
     pub e: f64,
     /// Run length in units of Haff's time t₀.
+    #[arg(long, default_value_t = Options::default().t_end)]
     pub t_end: f64,
     /// Soft contact time in units of the mean free time 1/ω_E(T₀).
+    #[arg(long = "contact-time", default_value_t = Options::default().soft_contact_time)]
     pub soft_contact_time: f64,
     /// Soft time steps per contact.
+    #[arg(long, default_value_t = Options::default().steps_per_contact)]
     pub steps_per_contact: f64,
     /// Moreau–Jean time step in units of the mean free time.
+    #[arg(long, default_value_t = Options::default().contact_step)]
     pub contact_step: f64,
     /// Seed of the initial gas.
+    #[arg(long, default_value_t = Options::default().seed)]
     pub seed: u64,
     /// Sampled times.
+    #[arg(long, default_value_t = Options::default().samples)]
     pub samples: usize,
 }
 
@@ -78,34 +87,13 @@ impl Options {
         }
     }
 
-    /// Reads `--n --packing --e --t-end --soft-contact-time --steps-per-contact
-    /// --contact-step --seed --samples` on top of `base`.
-    ///
-    /// # Errors
-    /// A value that does not parse or is out of range, naming the option.
-    pub fn from_args(args: &Args, base: Self) -> Result<Self, String> {
-        let o = Self {
-            n: args.get("n", base.n)?,
-            packing: args.get("packing", base.packing)?,
-            e: args.get("e", base.e)?,
-            t_end: args.get("t-end", base.t_end)?,
-            soft_contact_time: args.get("soft-contact-time", base.soft_contact_time)?,
-            steps_per_contact: args.get("steps-per-contact", base.steps_per_contact)?,
-            contact_step: args.get("contact-step", base.contact_step)?,
-            seed: args.get("seed", base.seed)?,
-            samples: args.get("samples", base.samples)?,
-        };
-        o.validate()?;
-        Ok(o)
-    }
-
     /// Checks every option.
     ///
     /// # Errors
     /// The first option out of range, with its value.
     pub fn validate(&self) -> Result<(), String> {
         if self.n < 50 {
-            return Err(format!("--n {}: at least 50 disks", self.n));
+            return Err(format!("--particles {}: at least 50 disks", self.n));
         }
         if !(self.packing > 0.0 && self.packing <= 0.3) {
             return Err(format!(
@@ -114,11 +102,14 @@ impl Options {
             ));
         }
         if !(self.e > 0.0 && self.e < 1.0) {
-            return Err(format!("--e {}: expected a value in (0, 1)", self.e));
+            return Err(format!(
+                "--restitution {}: expected a value in (0, 1)",
+                self.e
+            ));
         }
         for (name, value) in [
             ("t-end", self.t_end),
-            ("soft-contact-time", self.soft_contact_time),
+            ("contact-time", self.soft_contact_time),
             ("contact-step", self.contact_step),
         ] {
             if !(value > 0.0 && value <= 10.0) {

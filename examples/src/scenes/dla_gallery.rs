@@ -22,25 +22,33 @@ use granular::fractal::{
 };
 use granular::prelude::*;
 
+use crate::report::snake_key;
 use crate::svg::viridis;
-use crate::{Args, Report, png::Image};
+use crate::{Report, png::Image};
 
 /// Options of the gallery: the size of each aggregate.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct Options {
     /// Particles of the off-lattice aggregates (DLA, low sticking, deposit).
+    #[arg(long, default_value_t = Options::default().particles)]
     pub particles: usize,
     /// Sites of the square-lattice DLA cluster.
+    #[arg(long, default_value_t = Options::default().lattice_sites)]
     pub lattice_sites: usize,
     /// Sticking probability of the low-sticking aggregate (rebound one radius).
+    #[arg(long, default_value_t = Options::default().sticking)]
     pub sticking: f64,
     /// Sites of the η = 0 (Eden) aggregate.
+    #[arg(long, default_value_t = Options::default().eden_sites)]
     pub eden_sites: usize,
     /// Sites of the η = 1 dielectric breakdown aggregate.
+    #[arg(long, default_value_t = Options::default().dbm1_sites)]
     pub dbm1_sites: usize,
     /// Sites of the η = 2 dielectric breakdown aggregate.
+    #[arg(long, default_value_t = Options::default().dbm2_sites)]
     pub dbm2_sites: usize,
     /// Random seed.
+    #[arg(long, default_value_t = Options::default().seed)]
     pub seed: u64,
 }
 
@@ -73,22 +81,6 @@ impl Options {
             dbm2_sites: 400,
             ..Self::default()
         }
-    }
-
-    /// Reads `--n --lattice-n --sticking --eden-n --dbm1-n --dbm2-n --seed` on top of `base`.
-    ///
-    /// # Errors
-    /// An option that does not parse, naming it. (The models validate the values.)
-    pub fn from_args(args: &Args, base: Self) -> Result<Self, String> {
-        Ok(Self {
-            particles: args.get("n", base.particles)?,
-            lattice_sites: args.get("lattice-n", base.lattice_sites)?,
-            sticking: args.get("sticking", base.sticking)?,
-            eden_sites: args.get("eden-n", base.eden_sites)?,
-            dbm1_sites: args.get("dbm1-n", base.dbm1_sites)?,
-            dbm2_sites: args.get("dbm2-n", base.dbm2_sites)?,
-            seed: args.get("seed", base.seed)?,
-        })
     }
 }
 
@@ -263,18 +255,18 @@ pub fn run(options: &Options, out: &Path) -> Result<Report, Box<dyn std::error::
         let reference = model.reference(options);
         report
             .line(&key, model.title())
-            .line(&format!("{key} particles"), cluster.len())
-            .num(&format!("{key} seconds"), cluster.stats().seconds, 3);
+            .line(&format!("{key}_particles"), cluster.len())
+            .num(&format!("{key}_seconds"), cluster.stats().seconds, 3);
         // An aggregate too small for any fit is reported as such; the others still are.
         let measured = measure(&cluster).unwrap_or_else(|e| {
-            report.line(&format!("{key} D"), format!("not measured: {e}"));
+            report.line(&format!("{key}_d"), format!("not measured: {e}"));
             Vec::new()
         });
         for m in &measured {
             report
-                .line(&format!("{key} D by {}", m.method), m.text())
+                .line(&format!("{key}_d_{}", snake_key(&m.method)), m.text())
                 .num(
-                    &format!("{key} D by {} - reference", m.method),
+                    &format!("{key}_d_{}_minus_reference", snake_key(&m.method)),
                     m.dimension - reference.value,
                     2,
                 );
@@ -290,7 +282,7 @@ pub fn run(options: &Options, out: &Path) -> Result<Report, Box<dyn std::error::
                 reference.value
             );
         }
-        report.line(&format!("{key} literature"), reference.text);
+        report.line(&format!("{key}_literature"), reference.text);
     }
     std::fs::write(out.join("dimensions.csv"), csv)?;
     report.line("output", out.display());

@@ -16,24 +16,29 @@ pub mod vibrated_bed;
 use std::error::Error;
 use std::path::Path;
 
-use crate::{Args, Report};
+use crate::Report;
+use crate::cli::try_parse_scene;
 
 /// A scene's `run`: options and output folder in, closing report out.
 pub type SceneRun<O> = fn(&O, &Path) -> Result<Report, Box<dyn Error>>;
 
-/// The whole `main` of a scene's example: reads its options on top of the defaults, runs it
-/// into `--out DIR` (default `out/<name>`) and prints the closing report; on an error it
-/// prints `name: error` and exits with status 1.
-pub fn example_main<O: Default>(
-    name: &str,
-    from_args: fn(&Args, O) -> Result<O, String>,
+/// The whole `main` of a scene's example: reads its options (clap; `--help` lists them with
+/// their defaults), checks them with `validate`, runs the scene into `--out DIR` (default
+/// `out/<name>`) and prints the closing report; on an error it prints `name: error` and
+/// exits with status 1 (2 for a command line clap rejects).
+pub fn example_main<O: clap::Args + clap::FromArgMatches>(
+    name: &'static str,
+    about: &str,
+    validate: fn(&O) -> Result<(), String>,
     run: SceneRun<O>,
 ) {
+    let (options, output) = match try_parse_scene::<O, _, _>(name, about, std::env::args_os()) {
+        Ok(parsed) => parsed,
+        Err(e) => e.exit(),
+    };
     let result = (|| -> Result<(), Box<dyn Error>> {
-        let args = Args::from_env()?;
-        let options = from_args(&args, O::default())?;
-        let out = args.out_dir(name)?;
-        args.finish()?;
+        validate(&options)?;
+        let out = output.dir(name)?;
         run(&options, &out)?.print();
         Ok(())
     })();

@@ -34,27 +34,35 @@ use granular::soft::law::{
     PairProperties,
 };
 
+use crate::Report;
 use crate::svg::{Plot, Series, Style};
-use crate::{Args, Report};
 
 /// Options of the cradle.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct Options {
     /// Number of balls N (2 to 30).
+    #[arg(long = "particles", default_value_t = Options::default().balls)]
     pub balls: usize,
     /// Normal restitution e in (0, 1].
+    #[arg(long, default_value_t = Options::default().restitution)]
     pub restitution: f64,
     /// Speed v of the striking ball (m/s).
+    #[arg(long, default_value_t = Options::default().speed)]
     pub speed: f64,
     /// Ball radius a (m).
+    #[arg(long, default_value_t = Options::default().radius)]
     pub radius: f64,
     /// Young's modulus E in Pa (soft methods).
+    #[arg(long, default_value_t = Options::default().young)]
     pub young: f64,
     /// Poisson ratio ν (soft methods).
+    #[arg(long, default_value_t = Options::default().poisson)]
     pub poisson: f64,
     /// Density ρ (kg m⁻³).
+    #[arg(long, default_value_t = Options::default().density)]
     pub density: f64,
     /// Soft time steps per binary contact time t_c.
+    #[arg(long, default_value_t = Options::default().steps_per_contact)]
     pub steps_per_contact: f64,
 }
 
@@ -85,31 +93,15 @@ impl Options {
         }
     }
 
-    /// Reads `--balls --restitution --speed --radius --young --poisson --density
-    /// --steps-per-contact` on top of `base`.
+    /// Checks every option.
     ///
     /// # Errors
-    /// An option that does not parse or is out of range.
-    pub fn from_args(args: &Args, base: Self) -> Result<Self, String> {
-        let o = Self {
-            balls: args.get("balls", base.balls)?,
-            restitution: args.get("restitution", base.restitution)?,
-            speed: args.get("speed", base.speed)?,
-            radius: args.get("radius", base.radius)?,
-            young: args.get("young", base.young)?,
-            poisson: args.get("poisson", base.poisson)?,
-            density: args.get("density", base.density)?,
-            steps_per_contact: args.get("steps-per-contact", base.steps_per_contact)?,
-        };
-        o.validate()?;
-        Ok(o)
-    }
-
-    fn validate(&self) -> Result<(), String> {
+    /// The first option out of range, with its value.
+    pub fn validate(&self) -> Result<(), String> {
         // Beyond about 30 balls the slow balls a Hertz pulse leaves behind take thousands of
         // contact times to stop meeting each other.
         if !(2..=30).contains(&self.balls) {
-            return Err(format!("--balls {} must be in 2..=30", self.balls));
+            return Err(format!("--particles {} must be in 2..=30", self.balls));
         }
         if !(self.restitution > 0.0 && self.restitution <= 1.0) {
             return Err(format!(
@@ -569,6 +561,7 @@ pub fn linear_three_balls(v: f64) -> [f64; 3] {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cli::scene_options;
 
     fn velocities(c: &Cradle, key: &str) -> Vec<f64> {
         c.outcomes
@@ -654,9 +647,9 @@ mod tests {
 
     #[test]
     fn bad_options_are_errors() {
-        let args = Args::parse(["--balls", "1"].into_iter().map(String::from)).unwrap();
-        assert!(Options::from_args(&args, Options::default()).is_err());
-        let args = Args::parse(["--restitution", "0"].into_iter().map(String::from)).unwrap();
-        assert!(Options::from_args(&args, Options::default()).is_err());
+        let parse = |words: &[&str]| scene_options(words, Options::validate);
+        assert!(parse(&["--particles", "1"]).is_err());
+        assert!(parse(&["--restitution", "0"]).is_err());
+        assert!(parse(&[]).is_ok());
     }
 }

@@ -46,7 +46,7 @@ use granular::soft::law::{
 };
 use granular::soft::{SoftEngine, timestep};
 
-use crate::{Args, Report, svg};
+use crate::{Report, svg};
 
 /// Which method builds the heap.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -57,6 +57,16 @@ pub enum Method {
     Soft,
     /// Both, one after the other, on the same pour.
     Both,
+}
+
+impl std::fmt::Display for Method {
+    fn fmt(&self, f: &mut std::fmt::Formatter<'_>) -> std::fmt::Result {
+        f.write_str(match self {
+            Self::Contact => "contact",
+            Self::Soft => "soft",
+            Self::Both => "both",
+        })
+    }
 }
 
 impl FromStr for Method {
@@ -75,33 +85,45 @@ impl FromStr for Method {
 }
 
 /// Options of the scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct Options {
     /// Which method(s) to run.
+    #[arg(long, default_value_t = Options::default().method)]
     pub method: Method,
     /// Poured grains.
+    #[arg(long = "particles", default_value_t = Options::default().n)]
     pub n: usize,
     /// Coulomb friction coefficient of every contact (grains and floor).
+    #[arg(long = "friction", default_value_t = Options::default().mu)]
     pub mu: f64,
     /// Width of the pouring column, in grains; 0 picks √(2.5 n), a column 2.5 times wider
     /// than tall, whose fall (≈ 2.1 √(n/2.5) a) stays moderate.
+    #[arg(long, default_value_t = Options::default().columns)]
     pub columns: usize,
     /// Seed of the radii and the jitter.
+    #[arg(long, default_value_t = Options::default().seed)]
     pub seed: u64,
     /// Longest simulated time of each run (in √(a/g)).
+    #[arg(long = "t-end", default_value_t = Options::default().t_max)]
     pub t_max: f64,
     /// Contact dynamics: time step.
+    #[arg(long = "contact-step", default_value_t = Options::default().h)]
     pub h: f64,
     /// Contact dynamics: solver tolerance (relative residual, docs/theory.md).
+    #[arg(long, default_value_t = Options::default().tolerance)]
     pub tolerance: f64,
     /// Contact dynamics: deepest overlap left after the position projection, in units of
     /// the smallest radius.
+    #[arg(long, default_value_t = Options::default().correction)]
     pub correction: f64,
     /// Soft: Young's modulus of the grains (in ρ g a).
+    #[arg(long, default_value_t = Options::default().young)]
     pub young: f64,
     /// Soft: restitution at unit impact speed (Kuwabara–Kono damping fitted to it).
+    #[arg(long, default_value_t = Options::default().restitution)]
     pub restitution: f64,
     /// Soft: simulated time between VTK snapshots (0: only the final state).
+    #[arg(long, default_value_t = Options::default().snapshot_every)]
     pub snapshot_every: f64,
 }
 
@@ -135,54 +157,28 @@ impl Options {
         }
     }
 
-    /// Reads `--method --n --mu --columns --seed --t-max --h --tolerance --correction
-    /// --young --restitution --snapshot-every` on top of `base`.
+    /// Checks the options the engines do not check themselves (μ, the step, the
+    /// tolerance, the correction and e are checked by the engines, whose errors name them).
     ///
     /// # Errors
-    /// A value that does not parse, or one out of range (named).
-    pub fn from_args(args: &Args, base: Self) -> Result<Self, String> {
-        // `columns` 0 is the automatic width.
-        let method: String = args.get(
-            "method",
-            match base.method {
-                Method::Contact => "contact",
-                Method::Soft => "soft",
-                Method::Both => "both",
-            }
-            .to_string(),
-        )?;
-        let options = Self {
-            method: method.parse()?,
-            n: args.get("n", base.n)?,
-            mu: args.get("mu", base.mu)?,
-            columns: args.get("columns", base.columns)?,
-            seed: args.get("seed", base.seed)?,
-            t_max: args.get("t-max", base.t_max)?,
-            h: args.get("h", base.h)?,
-            tolerance: args.get("tolerance", base.tolerance)?,
-            correction: args.get("correction", base.correction)?,
-            young: args.get("young", base.young)?,
-            restitution: args.get("restitution", base.restitution)?,
-            snapshot_every: args.get("snapshot-every", base.snapshot_every)?,
-        };
-        if options.n == 0 {
-            return Err("--n must be at least 1".into());
+    /// The first option out of range, with its value.
+    pub fn validate(&self) -> Result<(), String> {
+        if self.n == 0 {
+            return Err("--particles must be at least 1".into());
         }
-        if !(options.snapshot_every.is_finite() && options.snapshot_every >= 0.0) {
+        if !(self.snapshot_every.is_finite() && self.snapshot_every >= 0.0) {
             return Err(format!(
                 "--snapshot-every must be a time ≥ 0, not {}",
-                options.snapshot_every
+                self.snapshot_every
             ));
         }
-        if !(options.young.is_finite() && options.young > 0.0) {
-            return Err(format!("--young must be positive, not {}", options.young));
+        if !(self.young.is_finite() && self.young > 0.0) {
+            return Err(format!("--young must be positive, not {}", self.young));
         }
-        if !(options.t_max.is_finite() && options.t_max > 0.0) {
-            return Err(format!("--t-max must be positive, not {}", options.t_max));
+        if !(self.t_max.is_finite() && self.t_max > 0.0) {
+            return Err(format!("--t-end must be positive, not {}", self.t_max));
         }
-        // μ, h, the tolerance, the correction and e are checked by the engines' own
-        // validation, whose errors name them.
-        Ok(options)
+        Ok(())
     }
 }
 

@@ -30,33 +30,43 @@ use granular::soft::SoftEngine;
 use granular::soft::law::{LinearSpringDashpot, LinearVariant};
 
 use super::timing::{Timing, timed};
-use crate::{Args, Report};
+use crate::Report;
 
 /// Gravity (units of length ā and time √(ā/g)).
 const G: f64 = 1.0;
 
 /// Options of the scene.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct Options {
     /// Number of disks.
+    #[arg(long = "particles", default_value_t = Options::default().n)]
     pub n: usize,
     /// Disks per row of the starting lattice (the box's width in lattice spacings).
+    #[arg(long, default_value_t = Options::default().width)]
     pub width: usize,
     /// Restitution e, in (0, 1).
+    #[arg(long = "restitution", default_value_t = Options::default().e)]
     pub e: f64,
     /// Run length.
+    #[arg(long, default_value_t = Options::default().t_end)]
     pub t_end: f64,
     /// Soft contact time.
+    #[arg(long = "contact-time", default_value_t = Options::default().soft_contact_time)]
     pub soft_contact_time: f64,
     /// Soft time steps per contact.
+    #[arg(long, default_value_t = Options::default().steps_per_contact)]
     pub steps_per_contact: f64,
     /// Moreau–Jean time step.
+    #[arg(long, default_value_t = Options::default().contact_step)]
     pub contact_step: f64,
     /// Solver tolerance of contact dynamics.
+    #[arg(long, default_value_t = Options::default().tolerance)]
     pub tolerance: f64,
     /// TC duration of the event-driven run.
+    #[arg(long = "tc-duration", default_value_t = Options::default().tc)]
     pub tc: f64,
     /// Seed of the jitter and radii.
+    #[arg(long, default_value_t = Options::default().seed)]
     pub seed: u64,
 }
 
@@ -89,28 +99,6 @@ impl Options {
         }
     }
 
-    /// Reads `--n --width --e --t-end --soft-contact-time --steps-per-contact
-    /// --contact-step --tolerance --tc --seed` on top of `base`.
-    ///
-    /// # Errors
-    /// A value that does not parse or is out of range, naming the option.
-    pub fn from_args(args: &Args, base: Self) -> Result<Self, String> {
-        let o = Self {
-            n: args.get("n", base.n)?,
-            width: args.get("width", base.width)?,
-            e: args.get("e", base.e)?,
-            t_end: args.get("t-end", base.t_end)?,
-            soft_contact_time: args.get("soft-contact-time", base.soft_contact_time)?,
-            steps_per_contact: args.get("steps-per-contact", base.steps_per_contact)?,
-            contact_step: args.get("contact-step", base.contact_step)?,
-            tolerance: args.get("tolerance", base.tolerance)?,
-            tc: args.get("tc", base.tc)?,
-            seed: args.get("seed", base.seed)?,
-        };
-        o.validate()?;
-        Ok(o)
-    }
-
     /// Checks every option.
     ///
     /// # Errors
@@ -118,19 +106,22 @@ impl Options {
     pub fn validate(&self) -> Result<(), String> {
         if self.n < 2 || self.width < 2 {
             return Err(format!(
-                "--n {} --width {}: at least 2 disks and 2 per row",
+                "--particles {} --width {}: at least 2 disks and 2 per row",
                 self.n, self.width
             ));
         }
         if !(self.e > 0.0 && self.e < 1.0) {
-            return Err(format!("--e {}: expected a value in (0, 1)", self.e));
+            return Err(format!(
+                "--restitution {}: expected a value in (0, 1)",
+                self.e
+            ));
         }
         for (name, value, max) in [
             ("t-end", self.t_end, 1e4),
-            ("soft-contact-time", self.soft_contact_time, 1.0),
+            ("contact-time", self.soft_contact_time, 1.0),
             ("contact-step", self.contact_step, 0.5),
             ("tolerance", self.tolerance, 0.1),
-            ("tc", self.tc, 1.0),
+            ("tc-duration", self.tc, 1.0),
         ] {
             if !(value > 0.0 && value <= max) {
                 return Err(format!("--{name} {value}: expected a value in (0, {max}]"));

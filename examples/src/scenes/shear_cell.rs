@@ -36,9 +36,9 @@ use granular::soft::law::{
     viscoelastic_restitution,
 };
 
+use crate::Report;
 use crate::report::format_sig;
 use crate::svg::{Plot, Series, Style};
-use crate::{Args, Report};
 
 /// Radii of the two species of flowing disks and of the wall disks.
 const SMALL: f64 = 0.5;
@@ -130,33 +130,46 @@ impl std::fmt::Display for Law {
 }
 
 /// Options of the shear cell (lengths in small diameters, density 1).
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct Options {
     /// Lees–Edwards or walls.
+    #[arg(long, default_value_t = Options::default().boundary)]
     pub boundary: Boundary,
     /// Normal contact law (both with a Cundall–Strack tangential spring and Coulomb's cap).
+    #[arg(long, default_value_t = Options::default().law)]
     pub law: Law,
     /// Packing fraction φ of the flowing disks.
+    #[arg(long, default_value_t = Options::default().packing)]
     pub packing: f64,
     /// Shear rate γ̇.
+    #[arg(long, default_value_t = Options::default().shear_rate)]
     pub shear_rate: f64,
     /// Normal restitution e of a small–large collision.
+    #[arg(long, default_value_t = Options::default().restitution)]
     pub restitution: f64,
     /// Coulomb friction μ (static = dynamic).
+    #[arg(long, default_value_t = Options::default().friction)]
     pub friction: f64,
     /// Number of flowing disks requested (rounded to fill the lattice the run starts from).
+    #[arg(long, default_value_t = Options::default().particles)]
     pub particles: usize,
     /// Simulated time.
+    #[arg(long = "t-end", default_value_t = Options::default().time)]
     pub time: f64,
     /// Time discarded as transient before measuring.
+    #[arg(long, default_value_t = Options::default().transient)]
     pub transient: f64,
     /// Binary contact time t_c (the stiffness), in the same units as 1/γ̇.
+    #[arg(long, default_value_t = Options::default().contact_time)]
     pub contact_time: f64,
     /// Bins of the profiles across the gap.
+    #[arg(long, default_value_t = Options::default().bins)]
     pub bins: usize,
     /// Also run at 2 γ̇ over the same strain and compare with Bagnold's σ ∝ γ̇².
+    #[arg(long, default_value_t = Options::default().bagnold, action = clap::ArgAction::Set)]
     pub bagnold: bool,
     /// Seed of the random assignment of sizes.
+    #[arg(long, default_value_t = Options::default().seed)]
     pub seed: u64,
 }
 
@@ -193,35 +206,14 @@ impl Options {
         }
     }
 
-    /// Reads `--boundary --law --packing --shear-rate --restitution --friction --particles --time
-    /// --transient --contact-time --bins --bagnold true|false --seed` on top of `base`.
+    /// Checks every option.
     ///
     /// # Errors
-    /// An option that does not parse or is out of range.
-    pub fn from_args(args: &Args, base: Self) -> Result<Self, String> {
-        let o = Self {
-            boundary: args.get("boundary", base.boundary)?,
-            law: args.get("law", base.law)?,
-            packing: args.get("packing", base.packing)?,
-            shear_rate: args.get("shear-rate", base.shear_rate)?,
-            restitution: args.get("restitution", base.restitution)?,
-            friction: args.get("friction", base.friction)?,
-            particles: args.get("particles", base.particles)?,
-            time: args.get("time", base.time)?,
-            transient: args.get("transient", base.transient)?,
-            contact_time: args.get("contact-time", base.contact_time)?,
-            bins: args.get("bins", base.bins)?,
-            bagnold: args.get("bagnold", base.bagnold)?,
-            seed: args.get("seed", base.seed)?,
-        };
-        o.validate()?;
-        Ok(o)
-    }
-
-    fn validate(&self) -> Result<(), String> {
+    /// The first option out of range, with its value.
+    pub fn validate(&self) -> Result<(), String> {
         let positive = [
             ("shear-rate", self.shear_rate),
-            ("time", self.time),
+            ("t-end", self.time),
             ("contact-time", self.contact_time),
         ];
         for (name, value) in positive {
@@ -247,7 +239,7 @@ impl Options {
         }
         if !(self.transient >= 0.0 && self.transient < self.time) {
             return Err(format!(
-                "--transient {} must be in [0, --time {})",
+                "--transient {} must be in [0, --t-end {})",
                 self.transient, self.time
             ));
         }
@@ -1025,7 +1017,7 @@ struct Samples {
     p_wall: Vec<f64>,
 }
 
-/// Samples every 0.02 of strain until `--time`: the contact virial over one recorded step,
+/// Samples every 0.02 of strain until `--t-end`: the contact virial over one recorded step,
 /// the kinetic moments per bin, the forces on the walls.
 fn sample<L: ContactForce<DVec2, Spinning>>(
     engine: &mut SoftEngine<DVec2, Spinning, L>,
@@ -1039,7 +1031,7 @@ fn sample<L: ContactForce<DVec2, Spinning>>(
     let count = ((o.time - engine.time()) / interval).floor() as usize;
     if count < 20 {
         return Err(format!(
-            "--time − --transient = {} gives {count} samples; at least 20 are needed",
+            "--t-end − --transient = {} gives {count} samples; at least 20 are needed",
             o.time - o.transient
         )
         .into());
@@ -1195,6 +1187,7 @@ fn write_outputs(out: &Path, o: &Options, m: &Measurement) -> Result<Vec<PathBuf
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cli::scene_options;
 
     #[test]
     fn bin_fluctuations_exclude_the_mean_shear_across_the_bin() {
@@ -1345,11 +1338,8 @@ mod tests {
             ["--contact-time", "0.5"],
             ["--law", "hooke"],
         ] {
-            let args = Args::parse(bad.into_iter().map(String::from)).unwrap();
-            assert!(
-                Options::from_args(&args, Options::default()).is_err(),
-                "{bad:?}"
-            );
+            assert!(scene_options(&bad, Options::validate).is_err(), "{bad:?}");
         }
+        assert!(scene_options(&[], Options::validate).is_ok());
     }
 }

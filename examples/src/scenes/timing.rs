@@ -2,17 +2,17 @@
 
 use std::time::{Duration, Instant};
 
-/// Time the calling thread has spent on a CPU, from the scheduler's own account
-/// (`/proc/thread-self/schedstat`), which a loaded machine inflates far less than the wall
-/// clock; `None` where that file does not exist.
+/// Time the calling thread has spent on a CPU (the operating system's thread CPU clock,
+/// through the `cpu-time` crate), which a loaded machine inflates far less than the wall
+/// clock; `None` where the system has no such clock.
 #[must_use]
 pub fn on_cpu() -> Option<Duration> {
-    let text = std::fs::read_to_string("/proc/thread-self/schedstat").ok()?;
-    let ns: u64 = text.split_whitespace().next()?.parse().ok()?;
-    Some(Duration::from_nanos(ns))
+    cpu_time::ThreadTime::try_now()
+        .ok()
+        .map(|t| t.as_duration())
 }
 
-/// [`on_cpu`] in seconds; NaN where the scheduler's account is unavailable.
+/// [`on_cpu`] in seconds; NaN where the thread CPU clock is unavailable.
 #[must_use]
 pub fn cpu_seconds() -> f64 {
     on_cpu().map_or(f64::NAN, |t| t.as_secs_f64())
@@ -23,7 +23,7 @@ pub fn cpu_seconds() -> f64 {
 pub struct Timing {
     /// Wall-clock seconds.
     pub wall: f64,
-    /// CPU seconds of the calling thread (NaN where the scheduler's account is unavailable).
+    /// CPU seconds of the calling thread (NaN where the thread CPU clock is unavailable).
     pub cpu: f64,
 }
 

@@ -33,7 +33,7 @@ use granular::scene::wall::{Motion, Plane};
 use granular::scene::{Mass, generate, observables};
 
 use crate::svg::{Plot, Series, Style, viridis};
-use crate::{Args, Report, png::Image};
+use crate::{Report, png::Image};
 
 /// Gravity, particle diameter and mass: the units of the scene.
 const G: f64 = 1.0;
@@ -52,36 +52,48 @@ const DILUTE: f64 = 0.05;
 const MIN_SAMPLES: f64 = 400.0;
 
 /// Options of the vibrated bed.
-#[derive(Debug, Clone, PartialEq)]
+#[derive(Debug, Clone, PartialEq, clap::Args)]
 pub struct Options {
     /// Number of disks.
+    #[arg(long, default_value_t = Options::default().particles)]
     pub particles: usize,
     /// Width of the bed, in diameters.
+    #[arg(long, default_value_t = Options::default().width)]
     pub width: f64,
     /// Restitution of disk–disk collisions.
+    #[arg(long, default_value_t = Options::default().restitution)]
     pub restitution: f64,
     /// Restitution of disk–plate (and side-wall) collisions. Below 1 a disk that lands
     /// softly while the plate accelerates upwards locks onto it by infinitely many ever
     /// shorter bounces (chattering, Luck & Mehta 1993), which neither the TC model nor the
     /// threshold stops; hence an elastic plate by default.
+    #[arg(long, default_value_t = Options::default().wall_restitution)]
     pub wall_restitution: f64,
     /// Vibration amplitude A, in diameters.
+    #[arg(long, default_value_t = Options::default().amplitude)]
     pub amplitude: f64,
     /// Vibration frequency f (cycles per unit time √(d/g)).
+    #[arg(long, default_value_t = Options::default().frequency)]
     pub frequency: f64,
     /// Total simulated time.
+    #[arg(long = "t-end", default_value_t = Options::default().time)]
     pub time: f64,
     /// Transient before averaging starts.
+    #[arg(long, default_value_t = Options::default().transient)]
     pub transient: f64,
     /// TC-model duration t_c: a collision is elastic if a partner collided less than t_c ago.
+    #[arg(long = "tc-duration", default_value_t = Options::default().tc)]
     pub tc: f64,
     /// Collisions approaching slower than this speed (in √(g d)) are elastic: the remedy
     /// for a disk chattering on the plate, whose bounces shrink to nothing in the phase when
     /// the plate accelerates upwards.
+    #[arg(long, default_value_t = Options::default().threshold)]
     pub threshold: f64,
     /// Side walls at x = 0 and x = width instead of periodic boundaries.
+    #[arg(long)]
     pub side_walls: bool,
     /// Random seed of the initial velocities.
+    #[arg(long, default_value_t = Options::default().seed)]
     pub seed: u64,
 }
 
@@ -121,31 +133,11 @@ impl Options {
         }
     }
 
-    /// Reads `--n --width --e --e-wall --amplitude --frequency --time --transient --tc
-    /// --walls --seed` on top of `base`.
+    /// Checks every option.
     ///
     /// # Errors
-    /// An option that does not parse or is out of range, naming it.
-    pub fn from_args(args: &Args, base: Self) -> Result<Self, String> {
-        let o = Self {
-            particles: args.get("n", base.particles)?,
-            width: args.get("width", base.width)?,
-            restitution: args.get("e", base.restitution)?,
-            wall_restitution: args.get("e-wall", base.wall_restitution)?,
-            amplitude: args.get("amplitude", base.amplitude)?,
-            frequency: args.get("frequency", base.frequency)?,
-            time: args.get("time", base.time)?,
-            transient: args.get("transient", base.transient)?,
-            tc: args.get("tc", base.tc)?,
-            threshold: args.get("threshold", base.threshold)?,
-            side_walls: args.flag("walls") || base.side_walls,
-            seed: args.get("seed", base.seed)?,
-        };
-        o.validate()?;
-        Ok(o)
-    }
-
-    fn validate(&self) -> Result<(), String> {
+    /// The first option out of range, with its value.
+    pub fn validate(&self) -> Result<(), String> {
         let positive = |name: &str, v: f64| {
             if v.is_finite() && v > 0.0 {
                 Ok(())
@@ -156,18 +148,18 @@ impl Options {
         positive("width", self.width)?;
         positive("amplitude", self.amplitude)?;
         positive("frequency", self.frequency)?;
-        positive("time", self.time)?;
-        positive("tc", self.tc)?;
+        positive("t-end", self.time)?;
+        positive("tc-duration", self.tc)?;
         positive("threshold", self.threshold)?;
         if self.particles == 0 {
-            return Err("--n must be at least 1".into());
+            return Err("--particles must be at least 1".into());
         }
         if self.width < 4.0 * DIAMETER {
             return Err(format!("--width {} is below 4 diameters", self.width));
         }
         if !(self.transient.is_finite() && (0.0..self.time).contains(&self.transient)) {
             return Err(format!(
-                "--transient {} must lie in [0, --time {})",
+                "--transient {} must lie in [0, --t-end {})",
                 self.transient, self.time
             ));
         }
@@ -226,7 +218,7 @@ pub fn run(options: &Options, out: &Path) -> Result<Report, Box<dyn std::error::
     r.line("scene", "vibrated bed, event-driven, units d = m = g = 1")
         .line("particles", o.particles)
         .num("width", o.width, 4)
-        .num("layers at rest", o.particles as f64 * DIAMETER / o.width, 3)
+        .num("layers_at_rest", o.particles as f64 * DIAMETER / o.width, 3)
         .line(
             "boundaries",
             if o.side_walls {
@@ -236,60 +228,64 @@ pub fn run(options: &Options, out: &Path) -> Result<Report, Box<dyn std::error::
             },
         )
         .num("restitution", o.restitution, 3)
-        .num("wall restitution", o.wall_restitution, 3)
+        .num("wall_restitution", o.wall_restitution, 3)
         .num("amplitude", o.amplitude, 4)
         .num("frequency", o.frequency, 4)
-        .num("Gamma = A w^2/g", o.gamma(), 4)
-        .num("plate speed A w", o.amplitude * o.omega(), 4)
+        .num("gamma", o.gamma(), 4)
+        .num("plate_speed", o.amplitude * o.omega(), 4)
         .num("tc", o.tc, 3)
-        .num("elastic below speed", o.threshold, 3)
-        .num("periods averaged", (o.time - o.transient) / period, 4)
+        .num("elastic_below_speed", o.threshold, 3)
+        .num("periods_averaged", (o.time - o.transient) / period, 4)
         .line("samples", samples)
-        .line("collisions averaged", collisions)
+        .line("collisions_averaged", collisions)
         .num(
-            "collisions per particle per unit time",
+            "collisions_per_particle_per_unit_time",
             collisions as f64 / (o.particles as f64 * (o.time - o.transient)),
             4,
         )
-        .num("wall seconds", wall_seconds, 4)
+        .num("wall_seconds", wall_seconds, 4)
         .num(
-            "collisions per second",
+            "collisions_per_second",
             collisions as f64 / wall_seconds.max(1e-300),
             4,
         )
         .num(
-            "events per second (collisions, cell crossings, plate re-checks)",
+            "events_per_second",
             (totals.events - before.events) as f64 / wall_seconds.max(1e-300),
             4,
         )
-        .num("centre of mass height", com, 4)
-        .num("mean temperature", mean_of(&rows, |r| r.t), 4)
-        .num("mean temperature T_x", mean_of(&rows, |r| r.tx), 4)
-        .num("mean temperature T_z", mean_of(&rows, |r| r.tz), 4)
-        .num("mean instantaneous temperature", temperature, 4);
+        .num("centre_of_mass_height", com, 4)
+        .num("mean_temperature", mean_of(&rows, |r| r.t), 4)
+        .num("mean_temperature_x", mean_of(&rows, |r| r.tx), 4)
+        .num("mean_temperature_z", mean_of(&rows, |r| r.tz), 4)
+        .num("mean_instantaneous_temperature", temperature, 4);
     match &fit {
         Some(f) => {
             r.line(
-                "dilute range z",
+                "dilute_range_z",
                 format!("{:.2} .. {:.2}", f.lower, f.upper),
             )
-            .num("barometric decay length", f.length, 4)
-            .num("barometric decay length error", f.error, 2)
-            .num("T_z/(m g) over the range", f.tz / (MASS * G), 4)
-            .num("T/(m g) over the range", f.t / (MASS * G), 4)
-            .num("decay length / (T_z/(m g))", f.length * MASS * G / f.tz, 4)
-            .num("kinetic pressure / weight above", f.pressure_ratio, 4)
+            .num("barometric_decay_length", f.length, 4)
+            .num("barometric_decay_length_error", f.error, 2)
+            .num("tz_over_mg", f.tz / (MASS * G), 4)
+            .num("t_over_mg", f.t / (MASS * G), 4)
             .num(
-                "kinetic pressure / weight above, largest deviation",
+                "decay_length_over_tz_over_mg",
+                f.length * MASS * G / f.tz,
+                4,
+            )
+            .num("kinetic_pressure_over_weight_above", f.pressure_ratio, 4)
+            .num(
+                "kinetic_pressure_over_weight_above_largest_deviation",
                 f.pressure_deviation,
                 3,
             )
-            .num("Enskog pressure / weight above", f.enskog_ratio, 4);
+            .num("enskog_pressure_over_weight_above", f.enskog_ratio, 4);
         }
         None => {
             r.line(
-                "barometric decay length",
-                "no dilute top with enough samples (raise --time or --amplitude)",
+                "barometric_decay_length",
+                "no dilute top with enough samples (raise --t-end or --amplitude)",
             );
         }
     }
@@ -747,6 +743,7 @@ fn snapshot(bed: &Bed, o: &Options) -> Image {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use crate::cli::scene_options;
 
     #[test]
     fn dilute_top_is_in_hydrostatic_balance_and_decays_barometrically() {
@@ -781,16 +778,14 @@ mod tests {
 
     #[test]
     fn bad_options_are_refused() {
-        let parse = |v: &[&str]| {
-            let args = Args::parse(v.iter().map(|s| (*s).to_string())).unwrap();
-            Options::from_args(&args, Options::default())
-        };
+        let parse = |v: &[&str]| scene_options(v, Options::validate);
+        assert!(parse(&[]).is_ok());
         assert!(parse(&["--amplitude", "-0.1"]).is_err());
         assert!(parse(&["--transient", "2000"]).is_err());
         assert!(parse(&["--width", "2"]).is_err());
-        assert!(parse(&["--n", "0"]).is_err());
+        assert!(parse(&["--particles", "0"]).is_err());
         assert!(parse(&["--frequency", "nan"]).is_err());
-        assert!(parse(&["--e", "1.5"]).is_ok_and(|o| build_fails(&o)));
+        assert!(parse(&["--restitution", "1.5"]).is_ok_and(|o| build_fails(&o)));
     }
 
     /// A restitution outside [0, 1] passes the option parser and is refused by the law.
