@@ -15,8 +15,10 @@
 //!   engine renumbers its copy of the particles in cell order, keeping the user's numbering
 //!   in everything it shows;
 //! - [`SoftEngine`]: implements [`Engine`](granular_scene::Engine) in 2D and 3D with walls
-//!   (moving too), periodic axes and Lees–Edwards shear; refuses dt > t_c/5 and stops with
-//!   an error, never NaN, when an overlap grows too deep;
+//!   (moving too), periodic axes and Lees–Edwards shear; checks the step at every list
+//!   rebuild against the contacts of the current state (t_c/5 at the current approach
+//!   speeds, and every spring of every contact) and stops with an error, never NaN, when a
+//!   step fails (too deep an overlap, a non-finite value), standing at the last good step;
 //! - [`timestep`]: contact times, the step for a target error, the Rayleigh time;
 //! - [`contacts`]: the contacts of the current state on request ([`SoftEngine::contacts`]),
 //!   for contact forces, coordination numbers and the contact stress.

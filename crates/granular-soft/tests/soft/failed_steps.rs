@@ -149,6 +149,7 @@ fn a_non_finite_angular_velocity_stops_the_run_naming_the_particle() {
     let SoftError::NonFinite { index, time, .. } = &e else {
         panic!("{e}");
     };
+    eprintln!("poisoned spin: {e}");
     assert!(*index == 1 || *index == 2, "{e}");
     assert!(e.to_string().contains("torque"), "{e}");
     // At the last good step every column is finite, and the overlap is below the threshold
