@@ -45,6 +45,9 @@ pub struct Contact<V> {
     pub(crate) impulse: Local<V>,
     pub(crate) state: ContactState,
     pub(crate) cone: CoulombCone,
+    /// The tensile impulse the contact may carry in this step (cohesive force × h; 0 for
+    /// none): the impulse shifted by it, r + hold n, lies in the cone.
+    pub(crate) hold: f64,
 }
 
 impl<V: Vector> Contact<V> {
@@ -142,6 +145,7 @@ fn new_contact<V: Vector>(
         impulse: Local::ZERO,
         state: ContactState::Open,
         cone: CoulombCone::FRICTIONLESS,
+        hold: 0.0,
     }
 }
 

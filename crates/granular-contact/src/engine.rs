@@ -47,6 +47,7 @@ pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     rng: Option<Xoshiro256PlusPlus>,
     last: StepReport,
     totals: Totals,
+    wall_forces: Vec<V>,
     // Scratch of a step.
     trial: Trial<V, S>,
     wall_velocity: Vec<(V, V)>,
@@ -81,6 +82,7 @@ struct Saved<V: Vector, S: Spin> {
     time: f64,
     last: StepReport,
     totals: Totals,
+    wall_forces: Vec<V>,
 }
 
 impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
@@ -111,6 +113,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         let inv_mass = p.inv_masses().to_vec();
         let inv_inertia = p.inv_inertias().to_vec();
         let rng = settings.shuffle.map(|seed| rng::stream(seed, 0));
+        let walls = scene.walls().len();
         Ok(Self {
             scene,
             law,
@@ -126,6 +129,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             rng,
             last: StepReport::default(),
             totals: Totals::default(),
+            wall_forces: vec![V::ZERO; walls],
             trial: Trial {
                 contacts: Vec::new(),
                 velocity: Vec::new(),
@@ -192,6 +196,14 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
     #[must_use]
     pub fn last_step(&self) -> StepReport {
         self.last
+    }
+
+    /// The mean force each wall took over the last step, by wall index: minus the sum of
+    /// the impulses of its contacts over the step length (a box's faces summed). Zero
+    /// before the first step.
+    #[must_use]
+    pub fn wall_forces(&self) -> &[V] {
+        &self.wall_forces
     }
 
     /// Steps, sweeps and accepted unconverged steps since the engine was built.
@@ -378,10 +390,18 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.warm.extend(
             self.contacts
                 .iter()
-                .filter(|c| c.impulse.normal > 0.0)
+                .filter(|c| c.impulse.normal + c.hold > 0.0)
                 .map(|c| (c.key, c.impulse_vector())),
         );
         self.warm_step = h;
+        if !self.wall_forces.is_empty() {
+            self.wall_forces.fill(V::ZERO);
+            for c in &self.contacts {
+                if let Partner::Wall { wall, .. } = c.partner {
+                    self.wall_forces[wall] -= c.impulse_vector() * (1.0 / h);
+                }
+            }
+        }
         self.rng = rng;
         self.time = t1;
         self.last = report;
@@ -454,6 +474,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             time: self.time,
             last: self.last,
             totals: self.totals,
+            wall_forces: self.wall_forces.clone(),
         }
     }
 
@@ -470,6 +491,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.time = saved.time;
         self.last = saved.last;
         self.totals = saved.totals;
+        self.wall_forces = saved.wall_forces;
     }
 }
 

@@ -14,8 +14,7 @@ use granular_core::{Spin, Vector};
 use crate::contact::{Contact, Partner};
 use crate::graph::Local;
 use crate::law::ContactLaw;
-use crate::local::{solve_local, solve_local_normal};
-use crate::solver::Bodies;
+use crate::solver::{Bodies, local, shifted};
 
 /// Reusable buffers of the Jacobi solver.
 #[derive(Debug, Clone, Default)]
@@ -60,14 +59,7 @@ impl<V: Vector> Jacobi<V> {
         self.next.clear();
         for (c, &omega) in contacts.iter().zip(&self.damping) {
             let q = bodies.local_velocity::<L>(c) - c.w.apply(c.impulse);
-            let new = if L::FRICTION {
-                solve_local(c.w, q, c.cone)
-            } else {
-                Local {
-                    normal: solve_local_normal(c.w.normal(), q.normal),
-                    tangent: V::ZERO,
-                }
-            };
+            let new = local::<V, S, L>(c, q);
             self.next.push(c.impulse + (new - c.impulse) * omega);
         }
         let (mut change, mut impulse) = (0.0, 0.0);
@@ -76,7 +68,7 @@ impl<V: Vector> Jacobi<V> {
             bodies.apply::<L>(c, dr);
             c.impulse = new;
             change += dr.length_squared();
-            impulse += new.length_squared();
+            impulse += shifted::<V, S, L>(c, new).length_squared();
         }
         (change, impulse)
     }

@@ -39,6 +39,86 @@ pub trait ContactLaw<S: Spin>: Clone + Debug + Send + Sync + 'static {
     /// The Coulomb cone of `pair` (the normal half-line for [`Frictionless`]).
     #[must_use]
     fn cone(&self, pair: MaterialPair) -> CoulombCone;
+
+    /// Whether some contacts may pull ([`Cohesive`]); without it no contact does, at no cost.
+    const COHESIVE: bool = false;
+
+    /// The largest tensile force a contact of `pair` holds, and the gap below which it
+    /// holds it (zero force: no cohesion).
+    #[must_use]
+    fn cohesion(&self, pair: MaterialPair) -> Cohesion {
+        let _ = pair;
+        Cohesion::NONE
+    }
+}
+
+/// A constant tensile threshold: contacts closer than `distance` hold together with any
+/// tension up to `force` (as LMGC90's IQS_MAC law), and open once more is needed.
+#[derive(Debug, Clone, Copy, PartialEq)]
+pub struct Cohesion {
+    /// Largest tensile force (≥ 0).
+    pub force: f64,
+    /// Gap below which a contact is cohesive (≥ 0).
+    pub distance: f64,
+}
+
+impl Cohesion {
+    /// No cohesion.
+    pub const NONE: Self = Self {
+        force: 0.0,
+        distance: 0.0,
+    };
+}
+
+/// Any law with a constant tensile threshold on every contact: the normal impulse may be
+/// as low as −`force` × h on a contact whose gap is below `distance`, and Coulomb's cone
+/// applies to the impulse shifted by that hold (docs/theory.md).
+///
+/// ```
+/// use granular_contact::{Cohesive, Frictional};
+/// let law = Cohesive::new(Frictional::constant(0.0, 0.5)?, 10.0, 1e-3)?;
+/// assert!(Cohesive::new(Frictional::constant(0.0, 0.5)?, -1.0, 1e-3).is_err());
+/// # Ok::<(), granular_contact::ContactError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Cohesive<L> {
+    law: L,
+    cohesion: Cohesion,
+}
+
+impl<L> Cohesive<L> {
+    /// `law` with contacts closer than `distance` holding up to the tensile `force`.
+    ///
+    /// # Errors
+    /// A negative or non-finite force or distance.
+    pub fn new(law: L, force: f64, distance: f64) -> Result<Self, ContactError> {
+        let force = granular_core::params::non_negative("cohesive force", force)?;
+        let distance = granular_core::params::non_negative("cohesion distance", distance)?;
+        Ok(Self {
+            law,
+            cohesion: Cohesion { force, distance },
+        })
+    }
+}
+
+impl<S: Spin, L: ContactLaw<S>> ContactLaw<S> for Cohesive<L> {
+    const FRICTION: bool = L::FRICTION;
+    const COHESIVE: bool = true;
+
+    #[inline]
+    fn restitution(&self, pair: MaterialPair, approach_speed: f64) -> f64 {
+        self.law.restitution(pair, approach_speed)
+    }
+
+    #[inline]
+    fn cone(&self, pair: MaterialPair) -> CoulombCone {
+        self.law.cone(pair)
+    }
+
+    #[inline]
+    fn cohesion(&self, _: MaterialPair) -> Cohesion {
+        self.cohesion
+    }
 }
 
 /// Frictionless contacts: Signorini and the Newton impact law only.

@@ -12,10 +12,16 @@
 //!   [`solve_local`].
 //! - The law of a scene ([`law`]): [`Frictionless`] (any spin model) or [`Frictional`]
 //!   (spinning bodies only), both with a Newton impact law whose restitution is any
-//!   [`NormalRestitution`](granular_collision::NormalRestitution) of granular-collision.
+//!   [`NormalRestitution`](granular_collision::NormalRestitution) of granular-collision, or
+//!   [`PairwiseFrictional`]: restitution and friction per material pair from the scene's
+//!   materials.
 //! - The engine [`ContactDynamics`], an [`Engine`](granular_scene::Engine) in 2D and 3D,
-//!   with its [`Settings`]; every step returns a [`StepReport`] (iterations, residual,
+//!   with its [`Settings`] and a choice of [`Solver`] (nonlinear Gauss–Seidel, or damped
+//!   projected Jacobi); every step returns a [`StepReport`] (iterations, residual,
 //!   penetration, cone violation, open/sticking/sliding counts).
+//! - A step that fails leaves the engine exactly as before the call; a solve that stops at
+//!   the iteration cap is an error unless [`Settings::accept_unconverged`] asks to accept
+//!   it, and then it is counted ([`Totals`]).
 //! - Volume exclusion beyond the solver's tolerance: a bound on the predicted end-of-step
 //!   penetration as a stopping criterion ([`Settings::penetration_tolerance`]), or a
 //!   frictionless projection of the positions that removes the overlaps an inexact solve
@@ -68,7 +74,9 @@ pub use contact::{Contact, Partner};
 pub use engine::ContactDynamics;
 pub use error::ContactError;
 pub use graph::{ContactState, Coulomb, CoulombCone, Local, Signorini};
-pub use law::{ContactLaw, Frictional, Frictionless, MaterialPair, PairwiseFrictional};
+pub use law::{
+    Cohesion, Cohesive, ContactLaw, Frictional, Frictionless, MaterialPair, PairwiseFrictional,
+};
 pub use local::{Delassus, solve_local, solve_local_normal};
 pub use report::{AdvanceReport, StepReport, Totals};
 pub use settings::{Settings, Solver};

@@ -108,6 +108,19 @@ pub(crate) fn prepare<V: Vector, S: Spin, L: ContactLaw<S>>(
         c.cone = law.cone(pair);
         let e = law.restitution(pair, (-u_k).max(0.0));
         c.bias = shift.bias(c.active, c.gap, u_k, e);
+        if L::COHESIVE {
+            // A cohesive contact holds its gap, U_{k+1} + ((1 − θ)U_k + g_k/h)/θ ≥ 0, with
+            // any tension up to the threshold, whether or not its free motion closes it.
+            let cohesion = law.cohesion(pair);
+            c.hold = 0.0;
+            if cohesion.force > 0.0 && c.gap <= cohesion.distance {
+                c.hold = cohesion.force * h;
+                if !c.active {
+                    c.active = true;
+                    c.bias = shift.bias(false, c.gap, u_k, e);
+                }
+            }
+        }
         c.free = Local {
             normal: free.normal + c.bias,
             tangent: free.tangent,

@@ -125,32 +125,65 @@ pub(crate) fn sweep<V: Vector, S: Spin, L: ContactLaw<S>>(
         let old = c.impulse;
         // The velocity this contact would see without its own impulse.
         let q = u - c.w.apply(old);
-        let mut new = if L::FRICTION {
-            solve_local(c.w, q, c.cone)
-        } else {
-            Local {
-                normal: solve_local_normal(c.w.normal(), q.normal),
-                tangent: V::ZERO,
-            }
-        };
+        let mut new = local::<V, S, L>(c, q);
         // Exactly 1 (the default) is plain Gauss–Seidel.
         if relaxation.to_bits() != 1f64.to_bits() {
             new = new * relaxation + old * (1.0 - relaxation);
             if relaxation > 1.0 {
-                new = c.cone.project(new);
+                let hold = shifted::<V, S, L>(c, Local::ZERO).normal;
+                new = c.cone.project(shifted::<V, S, L>(c, new));
+                new.normal -= hold;
             }
         }
         let dr = new - old;
         bodies.apply::<L>(c, dr);
         contacts[k].impulse = new;
         change += dr.length_squared();
-        impulse += new.length_squared();
+        impulse += shifted::<V, S, L>(&contacts[k], new).length_squared();
     }
     (change, impulse)
 }
 
 /// Multiple of the machine epsilon below which a contact's error is roundoff.
 pub(crate) const ROUNDOFF: f64 = 16.0 * f64::EPSILON;
+
+/// The exact solution of contact `c`'s local problem u = W r + q; a cohesive contact's is
+/// solved for the shifted impulse r + hold n, which lies in the cone.
+#[inline]
+pub(crate) fn local<V: Vector, S: Spin, L: ContactLaw<S>>(c: &Contact<V>, q: Local<V>) -> Local<V> {
+    let mut q = q;
+    if L::COHESIVE {
+        q.normal -= c.w.normal() * c.hold;
+    }
+    let mut r = if L::FRICTION {
+        solve_local(c.w, q, c.cone)
+    } else {
+        Local {
+            normal: solve_local_normal(c.w.normal(), q.normal),
+            tangent: V::ZERO,
+        }
+    };
+    if L::COHESIVE {
+        r.normal -= c.hold;
+    }
+    r
+}
+
+/// The impulse of `c` shifted by its hold, the one that lies in the cone.
+#[inline]
+pub(crate) fn shifted<V: Vector, S: Spin, L: ContactLaw<S>>(
+    c: &Contact<V>,
+    r: Local<V>,
+) -> Local<V> {
+    if L::COHESIVE {
+        Local {
+            normal: r.normal + c.hold,
+            tangent: r.tangent,
+        }
+    } else {
+        r
+    }
+}
 
 /// The residual of the current impulses (docs/theory.md):
 /// √Σ e_α² / max(√Σ|r_α|², √Σ_{q⁰_n,α < 0}|ρ_α q⁰_α|²), ρ_α = 1/w_n, with
@@ -165,10 +198,11 @@ pub(crate) fn residual<V: Vector, S: Spin, L: ContactLaw<S>>(
     for c in contacts {
         let u = bodies.local_velocity::<L>(c);
         let rho = 1.0 / c.w.normal();
+        let r = shifted::<V, S, L>(c, c.impulse);
         let e = if L::FRICTION {
-            c.cone.residual(u, c.impulse, rho)
+            c.cone.residual(u, r, rho)
         } else {
-            Signorini.residual(u.normal, c.impulse.normal, rho)
+            Signorini.residual(u.normal, r.normal, rho)
         };
         let floor = rho * ROUNDOFF * bodies.velocity_magnitude::<L>(c);
         // An overflowing magnitude resolves nothing: the error stays, and shows.
@@ -178,7 +212,7 @@ pub(crate) fn residual<V: Vector, S: Spin, L: ContactLaw<S>>(
             e
         };
         error += e * e;
-        impulse += c.impulse.length_squared();
+        impulse += r.length_squared();
         free += needed_squared(c);
     }
     let scale = impulse.max(free).sqrt();
@@ -237,7 +271,11 @@ pub(crate) fn warm_start<V: Vector, S: Spin, L: ContactLaw<S>>(
             k += 1;
         }
         if k < warm.len() && warm[k].0 == c.key {
-            let mut r = c.cone.project(Local::split(warm[k].1 * scale, c.normal));
+            let mut r = c.cone.project(shifted::<V, S, L>(
+                c,
+                Local::split(warm[k].1 * scale, c.normal),
+            ));
+            r.normal -= shifted::<V, S, L>(c, Local::ZERO).normal;
             if !L::FRICTION {
                 r.tangent = V::ZERO;
             }
@@ -257,13 +295,14 @@ pub(crate) fn classify<V: Vector, S: Spin, L: ContactLaw<S>>(
 ) {
     for c in contacts {
         let u = bodies.local_velocity::<L>(c);
-        c.state = c.cone.state(u, c.impulse, tolerance * c.free.length());
+        let r = shifted::<V, S, L>(c, c.impulse);
+        c.state = c.cone.state(u, r, tolerance * c.free.length());
         match c.state {
             ContactState::Open => report.open += 1,
             ContactState::Sticking => report.sticking += 1,
             ContactState::Sliding => report.sliding += 1,
         }
-        report.max_cone_violation = report.max_cone_violation.max(c.cone.violation(c.impulse));
+        report.max_cone_violation = report.max_cone_violation.max(c.cone.violation(r));
     }
 }
 

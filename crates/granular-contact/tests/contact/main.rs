@@ -4,6 +4,7 @@
 mod bad_input;
 mod bouncing_ball;
 mod box_corner;
+mod cohesion;
 mod detection;
 mod failed_steps;
 mod graph_properties;
