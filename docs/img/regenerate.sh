@@ -9,7 +9,7 @@ img=docs/img
 cargo build --release --locked -p granular-examples --examples
 run() { ./target/release/examples/"$1" --out "$out/$1" > "$out/$1.txt"; }
 mkdir -p "$out"
-for scene in bouncing_ball_methods newton_cradle vibrated_bed shear_cell pile dla_gallery; do
+for scene in bouncing_ball_methods newton_cradle vibrated_bed shear_cell pile dla_gallery dla_multifractal; do
     echo "running $scene"
     run "$scene"
 done
@@ -21,6 +21,8 @@ cp "$out/shear_cell/shear_cell_profile.svg" "$img/shear_cell_profile.svg"
 cp "$out/shear_cell/shear_cell_snapshot.svg" "$img/shear_cell_snapshot.svg"
 cp "$out/pile/pile_contact.svg" "$img/pile_contact.svg"
 cp "$out/pile/pile_soft.svg" "$img/pile_soft.svg"
+cp "$out/dla_multifractal/measure.png" "$img/dla_harmonic_measure.png"
+cp "$out/dla_multifractal/ranked.svg" "$img/dla_harmonic_ranked.svg"
 for model in off_lattice lattice sticking substrate dbm_eta0 dbm_eta1 dbm_eta2; do
     cp "$out/dla_gallery/$model.png" "$img/dla_$model.png"
 done
