@@ -4,12 +4,17 @@
 mod bad_input;
 mod bouncing_ball;
 mod box_corner;
+mod detection;
+mod failed_steps;
 mod graph_properties;
 mod hard_packings;
 mod incline;
+mod materials;
 mod newtons_cradle;
 mod periodic_collision;
+mod reference;
 mod resting_column;
 mod settling_pile;
 mod single_impact;
+mod solvers;
 mod vibrated_plate;
