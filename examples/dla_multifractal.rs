@@ -18,11 +18,30 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
+use clap::Parser;
 use granular::aggregation::{Cluster, Growth, OffLattice};
 use granular::prelude::DVec2;
 use granular_examples::scenes::timing::cpu_seconds;
 use granular_examples::svg::{Plot, Series, Style, viridis};
-use granular_examples::{Args, Report, png::Image};
+use granular_examples::{Output, Report, cli, png::Image};
+
+/// Grows a 2D off-lattice DLA cluster, samples its harmonic measure with probe walkers and
+/// plots D_q and f(α).
+#[derive(Debug, Parser)]
+#[command(name = "dla_multifractal")]
+struct Cli {
+    /// Particles of the cluster
+    #[arg(long, default_value_t = 20_000)]
+    particles: usize,
+    /// Probe walkers sampling the harmonic measure
+    #[arg(long, default_value_t = 1_000_000)]
+    probes: u64,
+    /// Random seed
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -32,12 +51,9 @@ fn main() {
 }
 
 fn run() -> Result<(), String> {
-    let args = Args::from_env()?;
-    let n: usize = args.get("n", 20_000)?;
-    let probes: u64 = args.get("probes", 1_000_000)?;
-    let seed: u64 = args.get("seed", 1)?;
-    let out = args.out_dir("dla_multifractal")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let (n, probes, seed) = (cli.particles, cli.probes, cli.seed);
+    let out = cli.output.dir("dla_multifractal")?;
 
     let start = cpu_seconds();
     let model = OffLattice::<DVec2>::new(n, 1.0)
