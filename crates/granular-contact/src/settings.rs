@@ -28,14 +28,30 @@ pub struct Settings {
     pub(crate) overlap_tolerance: Option<f64>,
     pub(crate) penetration_tolerance: Option<f64>,
     pub(crate) position_correction: Option<f64>,
-    pub(crate) fail_on_nonconvergence: bool,
+    pub(crate) accept_unconverged: bool,
+    pub(crate) solver: Solver,
+}
+
+/// The iterative method that solves the contacts of a step together; each solves every
+/// contact's local problem exactly ([`solve_local`](crate::solve_local)) and stops on the
+/// same residual.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+pub enum Solver {
+    /// Nonlinear Gauss–Seidel (NSGS): each contact in turn, from the velocities its
+    /// predecessors in the sweep left; shuffled and relaxed as the settings say.
+    #[default]
+    GaussSeidel,
+    /// Damped projected Jacobi: every contact from the same velocities, the changes applied
+    /// together and damped by 1/max(k_i, k_j), k the bodies' contact counts. Slower to
+    /// converge, but each sweep is independent of the order (docs/theory.md).
+    Jacobi,
 }
 
 impl Settings {
     /// Time step `h`, θ = 1, tolerance 10⁻⁸, at most 1000 iterations, warm start on, the
     /// contacts swept in a fixed order without relaxation, an alert distance of a tenth of
-    /// the smallest radius, a start overlap tolerance of 10⁻⁹ of it, and non-convergence
-    /// reported but not an error.
+    /// the smallest radius, a start overlap tolerance of 10⁻⁹ of it, and a solve that stops
+    /// at the iteration cap above the tolerance an error.
     #[must_use]
     pub fn new(step: f64) -> Self {
         Self {
@@ -50,7 +66,8 @@ impl Settings {
             overlap_tolerance: None,
             penetration_tolerance: None,
             position_correction: None,
-            fail_on_nonconvergence: false,
+            accept_unconverged: false,
+            solver: Solver::GaussSeidel,
         }
     }
 
@@ -134,10 +151,25 @@ impl Settings {
         self
     }
 
-    /// Make a solve that stops at the iteration cap above the tolerance an error.
+    /// Accept a solve that stops at the iteration cap above the tolerance (or above the
+    /// penetration tolerance) instead of returning [`NotConverged`] or [`TooDeep`]. Each such
+    /// step says so in its report (`converged: false`) and is counted in
+    /// [`AdvanceReport::unconverged_steps`] and the engine's
+    /// [`totals`](crate::ContactDynamics::totals).
+    ///
+    /// [`NotConverged`]: crate::ContactError::NotConverged
+    /// [`TooDeep`]: crate::ContactError::TooDeep
+    /// [`AdvanceReport::unconverged_steps`]: crate::AdvanceReport::unconverged_steps
     #[must_use]
-    pub fn fail_on_nonconvergence(mut self, fail: bool) -> Self {
-        self.fail_on_nonconvergence = fail;
+    pub fn accept_unconverged(mut self, accept: bool) -> Self {
+        self.accept_unconverged = accept;
+        self
+    }
+
+    /// The solver (Gauss–Seidel by default).
+    #[must_use]
+    pub fn solver(mut self, solver: Solver) -> Self {
+        self.solver = solver;
         self
     }
 

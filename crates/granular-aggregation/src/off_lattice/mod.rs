@@ -1,6 +1,7 @@
 //! Off-lattice diffusion-limited aggregation of equal discs (2D) and spheres (3D).
 
 mod engine;
+mod probe;
 
 use granular_core::{ParameterError, params, rng};
 
@@ -232,6 +233,24 @@ impl<V: Space> OffLattice<V> {
         4.0 * self.radius
     }
 
+    /// The growth loop's parameters.
+    fn settings(&self) -> Settings {
+        Settings {
+            contact: 2.0 * self.radius,
+            sticking: self.sticking,
+            rebound: self.rebound,
+            max_levels: self.max_levels,
+        }
+    }
+
+    /// The kill-ring factor, if walkers are killed.
+    fn kill(&self) -> Option<f64> {
+        match self.launch {
+            Launch::KillRing { factor } => Some(factor),
+            Launch::ExactReturn => None,
+        }
+    }
+
     fn run<N: NearRule<V>>(
         &self,
         rule: N,
@@ -239,25 +258,16 @@ impl<V: Space> OffLattice<V> {
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<Cluster<V>, AggregationError> {
         let contact = 2.0 * self.radius;
-        let settings = Settings {
-            contact,
-            sticking: self.sticking,
-            rebound: self.rebound,
-            max_levels: self.max_levels,
-        };
+        let settings = self.settings();
         let mut rng = rng::stream(self.seed, member);
         let mut reporter = Reporter::new(self.progress_every, self.particles, progress);
         let h = self.fine_cell();
         let (positions, parents, mut stats, geometry) = match self.substrate {
             None => {
-                let kill = match self.launch {
-                    Launch::KillRing { factor } => Some(factor),
-                    Launch::ExactReturn => None,
-                };
                 let mut engine = Engine::new(
                     settings,
                     rule,
-                    Radial::new(contact, kill),
+                    Radial::new(contact, self.kill()),
                     Domain::centred(h),
                     self.particles,
                     false,
@@ -271,11 +281,14 @@ impl<V: Space> OffLattice<V> {
             }
             Some(width) => {
                 let (lateral, levels, side) = substrate_cells(width, h);
+                let domain = Domain::substrate(side, lateral, levels);
+                // Refused before anything is allocated.
+                domain.fits()?;
                 let mut engine = Engine::new(
                     settings,
                     rule,
                     Substrate::new(contact, width),
-                    Domain::substrate(side, lateral, levels),
+                    domain,
                     self.particles,
                     true,
                 );
@@ -315,7 +328,9 @@ impl<V: Space> Growth<V> for OffLattice<V> {
 /// `width / lateral` ∈ [h, 2.4h), q ∈ {3, 4, 5}, so that every pyramid level divides the
 /// period and keeps at least three cells across it.
 fn substrate_cells(width: f64, h: f64) -> (usize, usize, f64) {
-    let most = (width / h).floor() as usize;
+    // Capped far beyond what the grids can hold (Domain::fits refuses it), so that the
+    // shifts below cannot overflow.
+    let most = ((width / h).floor() as usize).min(1 << 40);
     let mut levels = 0;
     while 3usize << (levels + 1) <= most {
         levels += 1;
