@@ -3,8 +3,8 @@
 //! loop, and pictures the measure.
 //!
 //! ```text
-//! cargo run --release --example dla_multifractal -- [--n 20000] [--probes 1000000]
-//!     [--seed 1] [--out out/dla_multifractal]
+//! cargo run --release --example dla_multifractal -- [--particles 20000]
+//!     [--probes 1000000] [--seed 1] [--out out/dla_multifractal]
 //! ```
 //!
 //! Writes `measure.png` (the cluster, each disc coloured by the log of its hit count, grey
@@ -18,11 +18,29 @@ use std::fs::File;
 use std::io::{BufWriter, Write};
 use std::path::Path;
 
+use clap::Parser;
 use granular::aggregation::{Cluster, Growth, OffLattice};
 use granular::prelude::DVec2;
 use granular_examples::scenes::timing::cpu_seconds;
 use granular_examples::svg::{Plot, Series, Style, viridis};
-use granular_examples::{Args, Report, png::Image};
+use granular_examples::{Output, Report, cli, png::Image};
+
+/// The harmonic measure of a 2D off-lattice DLA cluster, sampled by probe walkers.
+#[derive(Debug, Parser)]
+#[command(name = "dla_multifractal")]
+struct Cli {
+    /// Particles of the cluster (discs of radius 1)
+    #[arg(long, default_value_t = 20_000)]
+    particles: usize,
+    /// Probe walkers that sample the measure
+    #[arg(long, default_value_t = 1_000_000)]
+    probes: u64,
+    /// Random seed (of the growth and of the probes)
+    #[arg(long, default_value_t = 1)]
+    seed: u64,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -32,12 +50,9 @@ fn main() {
 }
 
 fn run() -> Result<(), String> {
-    let args = Args::from_env()?;
-    let n: usize = args.get("n", 20_000)?;
-    let probes: u64 = args.get("probes", 1_000_000)?;
-    let seed: u64 = args.get("seed", 1)?;
-    let out = args.out_dir("dla_multifractal")?;
-    args.finish()?;
+    let options: Cli = cli::parse();
+    let (n, probes, seed) = (options.particles, options.probes, options.seed);
+    let out = options.output.dir("dla_multifractal")?;
 
     let start = cpu_seconds();
     let model = OffLattice::<DVec2>::new(n, 1.0)
