@@ -36,6 +36,8 @@
 //!   2D walk ends by the exact [`lune`] step, the 3D walk by a minimum step cut at the
 //!   contact point ([`StepRule`]). Options: sticking probability, a periodic substrate,
 //!   a kill ring (for comparison only), the grid depth.
+//!   [`OffLattice::harmonic_measure`] samples a grown cluster's growth probabilities with
+//!   probe walkers of the same growth loop.
 //! - [`LatticeDla`]: the square and simple cubic lattices, with exact jumps to where a
 //!   lattice walk first leaves a square (cube), sticking probability, noise reduction and
 //!   a substrate.
