@@ -3,8 +3,8 @@
 //! loop, and pictures the measure.
 //!
 //! ```text
-//! cargo run --release --example dla_multifractal -- [--n 20000] [--probes 1000000]
-//!     [--seed 1] [--out out/dla_multifractal]
+//! cargo run --release --example dla_multifractal -- [--particles 20000]
+//!     [--probes 1000000] [--seed 1] [--out out/dla_multifractal]
 //! ```
 //!
 //! Writes `measure.png` (the cluster, each disc coloured by the log of its hit count, grey
@@ -25,18 +25,17 @@ use granular_examples::scenes::timing::cpu_seconds;
 use granular_examples::svg::{Plot, Series, Style, viridis};
 use granular_examples::{Output, Report, cli, png::Image};
 
-/// Grows a 2D off-lattice DLA cluster, samples its harmonic measure with probe walkers and
-/// plots D_q and f(α).
+/// The harmonic measure of a 2D off-lattice DLA cluster, sampled by probe walkers.
 #[derive(Debug, Parser)]
 #[command(name = "dla_multifractal")]
 struct Cli {
-    /// Particles of the cluster
+    /// Particles of the cluster (discs of radius 1)
     #[arg(long, default_value_t = 20_000)]
     particles: usize,
-    /// Probe walkers sampling the harmonic measure
+    /// Probe walkers that sample the measure
     #[arg(long, default_value_t = 1_000_000)]
     probes: u64,
-    /// Random seed
+    /// Random seed (of the growth and of the probes)
     #[arg(long, default_value_t = 1)]
     seed: u64,
     #[command(flatten)]
@@ -51,9 +50,9 @@ fn main() {
 }
 
 fn run() -> Result<(), String> {
-    let cli = cli::parse::<Cli>();
-    let (n, probes, seed) = (cli.particles, cli.probes, cli.seed);
-    let out = cli.output.dir("dla_multifractal")?;
+    let options: Cli = cli::parse();
+    let (n, probes, seed) = (options.particles, options.probes, options.seed);
+    let out = options.output.dir("dla_multifractal")?;
 
     let start = cpu_seconds();
     let model = OffLattice::<DVec2>::new(n, 1.0)
