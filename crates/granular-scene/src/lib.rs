@@ -57,3 +57,9 @@ pub use pair_table::{PairTable, UnknownPair};
 pub use particles::{Mass, MaterialId, ParticleInit, Particles, ball_volume};
 pub use scene::{Scene, SceneBuilder};
 pub use wall::{ParryVector, SceneWall, Wall, WallContact};
+
+/// parry's 2D geometry, re-exported: [`wall::ParryWall`] takes its shapes and poses, so a
+/// program needs no parry dependency of its own (nor a version that must match).
+pub use parry2d_f64;
+/// parry's 3D geometry, re-exported for the same reason as [`parry2d_f64`].
+pub use parry3d_f64;

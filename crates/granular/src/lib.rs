@@ -176,17 +176,44 @@ pub use granular_aggregation as aggregation;
 #[cfg(feature = "fractal")]
 pub use granular_fractal as fractal;
 
-/// The names most programs need.
+/// parry's 2D shapes and poses, which [`scene::wall::ParryWall`] takes (feature `scene`).
+#[cfg(feature = "scene")]
+pub use granular_scene::parry2d_f64;
+
+/// parry's 3D shapes and poses, which [`scene::wall::ParryWall`] takes (feature `scene`).
+#[cfg(feature = "scene")]
+pub use granular_scene::parry3d_f64;
+
+/// The names a first program needs: vectors and spin markers, the scene and its walls, the
+/// engines, and the traits whose methods programs call (`Engine`, `CollisionLaw`,
+/// `ContactForce`, `Growth`, `Estimator`), each with the feature that brings it.
+///
+/// Names that two crates define for different things (`Frictional`, `Coulomb`,
+/// `Contact`, `Mass`) are left out: take them from their module.
 pub mod prelude {
+    #[cfg(feature = "aggregation")]
+    pub use granular_aggregation::Growth;
+    #[cfg(feature = "collision")]
+    pub use granular_collision::{CollisionLaw, PerfectSlip};
+    #[cfg(feature = "contact")]
+    pub use granular_contact::ContactDynamics;
     pub use granular_core::glam::{DVec2, DVec3};
     pub use granular_core::{
         Friction, PointCloud, PointSet, Restitution, Spin, Spinless, Spinning, Vector,
     };
+    #[cfg(feature = "events")]
+    pub use granular_events::EventDriven;
+    #[cfg(feature = "fractal")]
+    pub use granular_fractal::Estimator;
+    #[cfg(feature = "scene")]
+    pub use granular_scene::wall::{AxisBox, ParryWall, Plane};
     #[cfg(feature = "scene")]
     pub use granular_scene::{Engine, Material, ParticleInit, Scene, SceneWall, Wall};
+    #[cfg(feature = "soft")]
+    pub use granular_soft::{ContactForce, SoftEngine};
 }
 
 /// The README's snippet, compiled and run as a doctest.
-#[doc = include_str!("../../../README.md")]
+#[doc = include_str!("../README.md")]
 #[cfg(doctest)]
 pub struct ReadmeDoctests;
