@@ -8,7 +8,8 @@
 //!     cantor|dust|random-dust|menger|line|square|cube [--depth K] [--ratio R]
 //! ```
 //!
-//! The CSV has columns x,y[,z]; a header line is allowed and further columns are ignored.
+//! The set is read by `granular::fractal::read`: a `.xyz` file as (extended) XYZ, anything
+//! else as CSV with columns x,y[,z]; a header line is allowed and further columns are ignored.
 //! A file with a `parent` column whose entries all precede their own row (the DLA example's
 //! cluster.csv) is in growth order, as is any file passed with `--ordered`. The demos are in
 //! their construction order, a hierarchical growth whose radius of gyration is read at
@@ -23,7 +24,8 @@
 use std::path::Path;
 
 use clap::Parser;
-use granular::core::{PointCloud, PointSet, Vector};
+use granular::core::{PointSet, Vector};
+use granular::fractal::read::read_points_file;
 use granular::fractal::test_fractals as tf;
 use granular::fractal::{
     BoxCounting, Correlation, Estimate, Estimator, FractalError, Gyration, Mass, Sandbox,
@@ -104,20 +106,19 @@ fn run() -> Result<(), String> {
         }
         .map(|()| report.print());
     }
-    let text = std::fs::read_to_string(&input).map_err(|e| format!("cannot read {input}: {e}"))?;
-    let table = parse_csv(&text, dim)?;
+    let table = read_points_file(Path::new(&input), dim).map_err(|e| format!("{input}: {e}"))?;
     report.line("set", &input);
-    let gyration = (ordered || table.growth_order).then(Gyration::default);
+    let gyration = (ordered || table.growth_order()).then(Gyration::default);
     match dim {
         2 => measure(
-            &table.cloud::<DVec2>(),
+            &table.cloud::<DVec2>().map_err(|e| e.to_string())?,
             &methods,
             gyration,
             &out,
             &mut report,
         )?,
         3 => measure(
-            &table.cloud::<DVec3>(),
+            &table.cloud::<DVec3>().map_err(|e| e.to_string())?,
             &methods,
             gyration,
             &out,
@@ -275,73 +276,4 @@ fn plot(e: &Estimate, x: &str, y: &str, path: &Path) -> std::io::Result<()> {
         Style::Line,
     ));
     p.write(path)
-}
-
-/// Rows of a CSV file of points.
-struct Table {
-    rows: Vec<[f64; 3]>,
-    radii: Option<Vec<f64>>,
-    growth_order: bool,
-}
-
-impl Table {
-    fn cloud<V: Vector>(&self) -> PointCloud<V> {
-        let cloud = PointCloud::new(self.rows.iter().map(|r| V::from_fn(|a| r[a])).collect());
-        match &self.radii {
-            Some(r) => cloud.clone().with_radii(r.clone()).unwrap_or(cloud),
-            None => cloud,
-        }
-    }
-}
-
-/// Columns x, y[, z] first; a header line allowed (naming `radius` and `parent` columns
-/// lets them be used); anything further ignored.
-fn parse_csv(text: &str, dim: usize) -> Result<Table, String> {
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty()).peekable();
-    let mut header: Vec<String> = Vec::new();
-    if let Some(first) = lines.peek()
-        && first
-            .split(',')
-            .next()
-            .is_some_and(|c| c.trim().parse::<f64>().is_err())
-    {
-        header = first.split(',').map(|c| c.trim().to_lowercase()).collect();
-        lines.next();
-    }
-    let column = |name: &str| header.iter().position(|h| h == name);
-    let (radius_col, parent_col) = (column("radius"), column("parent"));
-    let mut rows = Vec::new();
-    let mut radii = Vec::new();
-    let mut growth_order = parent_col.is_some();
-    for (k, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let num = |i: usize| -> Result<f64, String> {
-            cells
-                .get(i)
-                .ok_or_else(|| format!("row {}: missing column {}", k + 1, i + 1))?
-                .parse()
-                .map_err(|e| format!("row {}: {e}", k + 1))
-        };
-        let mut row = [0.0; 3];
-        for (a, slot) in row.iter_mut().enumerate().take(dim) {
-            *slot = num(a)?;
-        }
-        rows.push(row);
-        if let Some(c) = radius_col {
-            radii.push(num(c)?);
-        }
-        if let Some(c) = parent_col {
-            // The seed's parent may be empty or negative; every other must come earlier.
-            let parent = cells
-                .get(c)
-                .and_then(|p| p.parse::<f64>().ok())
-                .unwrap_or(-1.0);
-            growth_order &= parent < k as f64;
-        }
-    }
-    Ok(Table {
-        rows,
-        radii: radius_col.map(|_| radii),
-        growth_order,
-    })
 }

@@ -51,6 +51,7 @@ pub mod gyration;
 mod occupancy;
 mod periodic;
 mod radial;
+pub mod read;
 pub mod sandbox;
 pub mod scales;
 pub mod test_fractals;

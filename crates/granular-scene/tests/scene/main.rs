@@ -2,6 +2,7 @@
 //! physics or the property it checks.
 
 mod bad_scene_input;
+mod formats;
 mod generators;
 mod io_round_trip;
 mod observables;
