@@ -4,7 +4,9 @@
 //! cargo run --release --example chute [-- --data PATH --steps 300 --skin 0.2 --near-skin 0.05 --out DIR]
 //! ```
 //!
-//! 44 800 spheres (d = 1, ρ = 1) settled on a floor at z = 0, periodic in x and y, under
+//! 44 800 spheres (d = 1, ρ = 1) settled on a floor at z = 0 (the bed that
+//! `benches/peers/make_chute_bed.sh` makes with the `settle` example, written as a LAMMPS
+//! data file), periodic in x and y, under
 //! gravity 1 tilted 26° from −z towards +x. Contacts follow LAMMPS `gran/hooke/history`
 //! with k_n = 2000, k_t = 2/7 k_n, γ_n = 50 per unit effective mass (the force is
 //! k_n ξ + m* γ_n ξ̇ with a tensile tail, as in LAMMPS), no tangential damping (dampflag 0),
@@ -29,7 +31,8 @@ use granular_examples::{Output, Report, cli};
 #[derive(Debug, Parser)]
 #[command(name = "chute")]
 struct Cli {
-    /// LAMMPS data file of the settled bed [default: the peer's data file; a cubic lattice if absent]
+    /// LAMMPS data file of the settled bed [default: out/chute_bed/chute.data, made by
+    /// benches/peers/make_chute_bed.sh; a cubic lattice if absent]
     #[arg(long, value_name = "PATH")]
     data: Option<PathBuf>,
     /// Time steps of dt = 0.001 (in √(d/g))
@@ -52,12 +55,9 @@ fn main() {
     }
 }
 
+/// The settled bed that `benches/peers/make_chute_bed.sh` makes with the `settle` example.
 fn default_data() -> PathBuf {
-    let shared = std::env::var("SHARED").map_or_else(
-        |_| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"),
-        PathBuf::from,
-    );
-    shared.join("bench/chute.data")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../out/chute_bed/chute.data")
 }
 
 /// The bed when the peer's data file is not at hand: the same 44 800 spheres in the same

@@ -2,7 +2,11 @@
 //!
 //! ```text
 //! cargo run --release --example settle [-- --particles 1000 --t-end 8 --snapshots 6 --out DIR --seed S]
+//!     [--base 10] [--periodic] [--lammps-data FILE] [--box-height H]
 //! ```
+//!
+//! `--periodic --lammps-data FILE` makes the bed of the `chute` example and of the LAMMPS
+//! peer comparison (`benches/peers/make_chute_bed.sh` runs it).
 //!
 //! Spheres of diameter 1 start as a loose random gas in a tall box and fall; contacts are a
 //! clipped linear spring–dashpot (e = 0.3, t_c = 0.02) with a 2/7 k_n tangential spring and
@@ -14,7 +18,7 @@ use std::time::Instant;
 use clap::Parser;
 use granular::core::rng;
 use granular::prelude::*;
-use granular::scene::{Engine, generate, io, observables, wall::AxisBox};
+use granular::scene::{Engine, generate, io, observables, wall::AxisBox, wall::Plane};
 use granular::soft::SoftEngine;
 use granular::soft::law::{
     CundallStrack, Frictional, LinearSpringDashpot, LinearVariant, TangentialStiffness,
@@ -37,6 +41,18 @@ struct Cli {
     /// Seed of the initial gas
     #[arg(long, default_value_t = 1)]
     seed: u64,
+    /// Side of the square base (in d)
+    #[arg(long, default_value_t = 10.0)]
+    base: f64,
+    /// Periodic in x and y over the base, with a floor, instead of a closed box
+    #[arg(long)]
+    periodic: bool,
+    /// Height of the box written into --lammps-data (in d) [default: the starting gas's]
+    #[arg(long)]
+    box_height: Option<f64>,
+    /// Also write the settled bed as a LAMMPS data file (atom_style sphere)
+    #[arg(long, value_name = "FILE")]
+    lammps_data: Option<std::path::PathBuf>,
     #[command(flatten)]
     output: Output,
 }
@@ -54,19 +70,23 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let out = cli.output.dir("settle")?;
     let started = Instant::now();
 
-    // A 10 × 10 base, tall enough to hold the gas at packing fraction 0.15.
-    let base = 10.0;
+    // A square base, tall enough to hold the gas at packing fraction 0.15.
+    let base = cli.base;
     let height = count as f64 * core::f64::consts::PI / 6.0 / 0.15 / (base * base);
     let (lo, hi) = (DVec3::ZERO, DVec3::new(base, base, height));
     let mut r = rng::stream(seed, 0);
     let mut inits = generate::random_packing(lo, hi, 0.5, 0.15, &mut r)?;
     inits.truncate(count);
-    let mut scene = Scene::<DVec3, Spinning>::builder()
-        .gravity(DVec3::new(0.0, 0.0, -9.81))
-        .wall(SceneWall::new(AxisBox::new(lo, hi)?))
-        .particles(inits)
-        .reject_overlaps(0.0)
-        .build()?;
+    let builder = Scene::<DVec3, Spinning>::builder().gravity(DVec3::new(0.0, 0.0, -9.81));
+    let builder = if cli.periodic {
+        builder
+            .domain(lo, hi)
+            .periodic([true, true, false])
+            .wall(SceneWall::new(Plane::new(DVec3::ZERO, DVec3::Z)?))
+    } else {
+        builder.wall(SceneWall::new(AxisBox::new(lo, hi)?))
+    };
+    let mut scene = builder.particles(inits).reject_overlaps(0.0).build()?;
     generate::maxwell_boltzmann(scene.particles_mut(), 0.1, &mut r)?;
     let m = scene.particles().mass(0);
     let normal = LinearSpringDashpot::from_restitution(0.3, 0.02, 0.5 * m, LinearVariant::Clipped)?;
@@ -134,6 +154,17 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
             4,
         )
         .line("snapshots", out.display());
+    if let Some(path) = &cli.lammps_data {
+        let top_of_box = cli.box_height.unwrap_or(height);
+        let frame = io::FrameBox {
+            lo,
+            hi: DVec3::new(base, base, top_of_box),
+            periodic: [cli.periodic, cli.periodic, false],
+        };
+        let mut file = std::io::BufWriter::new(std::fs::File::create(path)?);
+        io::LammpsData::from_particles(p, &frame)?.write(&mut file)?;
+        report.line("lammps_data", path.display());
+    }
     report.print();
     Ok(())
 }

@@ -3,7 +3,8 @@
 #
 #   benches/peers/lammps.sh [STEPS]        (default 5000)
 #
-# Scene: ../shared/bench/chute.data (44 800 spheres, d = 1, ρ = 1, settled on a floor at z = 0
+# Scene: out/chute_bed/chute.data, made by make_chute_bed.sh beside this script when absent
+# (44 800 spheres, d = 1, ρ = 1, settled on a floor at z = 0
 # in a 39.6 × 39.6 × 60 box periodic in x and y); pair_style gran/hooke/history with
 # k_n = 2000, k_t = NULL (2/7 k_n), γ_n = 50, γ_t = NULL (γ_n/2, unused with dampflag 0),
 # μ = 0.5, dampflag 0; the same law for a wall/gran floor at z = 0; fix nve/sphere;
@@ -14,10 +15,12 @@
 set -euo pipefail
 here="$(cd "$(dirname "$0")" && pwd)"
 root="$(cd "$here/../.." && pwd)"
-shared="${SHARED:-$(dirname "$0")/../../../shared}"
-data="$(cd "$(dirname "$shared/bench/chute.data")" && pwd)/chute.data"
+data="$root/out/chute_bed/chute.data"
 steps="${1:-5000}"
-[ -f "$data" ] || { echo "lammps.sh: no data file at $data" >&2; exit 1; }
+if [ ! -f "$data" ]; then
+    echo "lammps.sh: making the settled bed with the settle example" >&2
+    "$here/make_chute_bed.sh" "$data"
+fi
 
 if ! command -v lmp > /dev/null; then
     echo "lammps.sh: installing the Debian lammps package" >&2
