@@ -73,7 +73,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
                     if let EventKind::WallCollision { .. } = ev.kind {
                         bounces.push(ev.time);
                     }
-                    if rest.is_none() && engine.is_resting(0) {
+                    if rest.is_none() && engine.is_resting(0) == Some(true) {
                         rest = Some(ev.time);
                     }
                 }

@@ -79,10 +79,40 @@ impl<V: Vector, R: NormalRestitution> CollisionLaw<V, Spinning> for Coulomb<R> {
         j: &Body<V, Spinning>,
         normal: UnitVector<V>,
     ) -> Result<Outcome<V, Spinning>, CollisionError> {
+        self.impact(i, j, normal, |speed| self.normal.at(speed))
+    }
+
+    #[inline]
+    fn collide_with_restitution(
+        &self,
+        i: &Body<V, Spinning>,
+        j: &Body<V, Spinning>,
+        normal: UnitVector<V>,
+        e_n: f64,
+    ) -> Result<Outcome<V, Spinning>, CollisionError> {
+        self.impact(i, j, normal, |_| e_n)
+    }
+
+    #[inline]
+    fn restitution(&self, approach_speed: f64) -> f64 {
+        self.normal.at(approach_speed)
+    }
+}
+
+impl<R: NormalRestitution> Coulomb<R> {
+    /// The impulse with normal restitution `e(approach speed)`.
+    #[inline]
+    fn impact<V: Vector>(
+        &self,
+        i: &Body<V, Spinning>,
+        j: &Body<V, Spinning>,
+        normal: UnitVector<V>,
+        e: impl FnOnce(f64) -> f64,
+    ) -> Result<Outcome<V, Spinning>, CollisionError> {
         let Some((approach, slip)) = spinning_approach(i, j, normal)? else {
             return Ok(Outcome::separating());
         };
-        let e = self.normal.at(approach.speed());
+        let e = e(approach.speed());
         let beta0 = self.beta0.get();
         let j_n = approach.normal_impulse(e);
         let cone = self.mu.get() * j_n;
@@ -99,10 +129,5 @@ impl<V: Vector, R: NormalRestitution> CollisionLaw<V, Spinning> for Coulomb<R> {
         let dissipated =
             approach.normal_dissipation(e) + 0.5 * scale * (2.0 - scale * slip.inv_mass) * g_t2;
         spinning_outcome(&approach, j_n, j_t, Regime::Sliding, dissipated)
-    }
-
-    #[inline]
-    fn restitution(&self, approach_speed: f64) -> f64 {
-        self.normal.at(approach_speed)
     }
 }

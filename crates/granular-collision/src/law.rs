@@ -48,6 +48,22 @@ pub trait CollisionLaw<V: Vector, S: Spin>: Copy + Debug + Send + Sync {
         normal: UnitVector<V>,
     ) -> Result<Outcome<V, S>, CollisionError>;
 
+    /// [`collide`](Self::collide) with the coefficient of normal restitution `e_n` in place
+    /// of the law's, whatever the approach speed, and the law's tangential part unchanged
+    /// (for Coulomb friction the cone then follows the normal impulse with `e_n`). For
+    /// remedies of inelastic collapse that make a collision elastic in the normal direction
+    /// only (the TC model, a velocity threshold: `e_n` = 1).
+    ///
+    /// # Errors
+    /// As [`collide`](Self::collide).
+    fn collide_with_restitution(
+        &self,
+        i: &Body<V, S>,
+        j: &Body<V, S>,
+        normal: UnitVector<V>,
+        e_n: f64,
+    ) -> Result<Outcome<V, S>, CollisionError>;
+
     /// The coefficient of normal restitution this law uses at approach speed
     /// `approach_speed` (for a Newton impact law in contact dynamics). In non-generic code,
     /// where the bodies do not fix `V` and `S`, call `law.normal().at(speed)` instead.

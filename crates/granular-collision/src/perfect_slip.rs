@@ -56,16 +56,18 @@ impl<V: Vector, S: Spin, R: NormalRestitution> CollisionLaw<V, S> for PerfectSli
         j: &Body<V, S>,
         normal: UnitVector<V>,
     ) -> Result<Outcome<V, S>, CollisionError> {
-        let Some(approach) = approach(i, j, normal)? else {
-            return Ok(Outcome::separating());
-        };
-        let e = self.normal.at(approach.speed());
-        Ok(Outcome {
-            impulse: finite_impulse(approach.n * approach.normal_impulse(e))?,
-            spin_impulse: S::store_omega::<V>(V::Angular::ZERO),
-            regime: Regime::Sliding,
-            dissipated: approach.normal_dissipation(e),
-        })
+        self.impact(i, j, normal, |speed| self.normal.at(speed))
+    }
+
+    #[inline]
+    fn collide_with_restitution(
+        &self,
+        i: &Body<V, S>,
+        j: &Body<V, S>,
+        normal: UnitVector<V>,
+        e_n: f64,
+    ) -> Result<Outcome<V, S>, CollisionError> {
+        self.impact(i, j, normal, |_| e_n)
     }
 
     #[inline]
@@ -77,5 +79,28 @@ impl<V: Vector, S: Spin, R: NormalRestitution> CollisionLaw<V, S> for PerfectSli
     #[inline]
     fn conserves_energy(&self) -> bool {
         self.normal.is_elastic()
+    }
+}
+
+impl<R: NormalRestitution> PerfectSlip<R> {
+    /// The impulse with normal restitution `e(approach speed)`.
+    #[inline]
+    fn impact<V: Vector, S: Spin>(
+        &self,
+        i: &Body<V, S>,
+        j: &Body<V, S>,
+        normal: UnitVector<V>,
+        e: impl FnOnce(f64) -> f64,
+    ) -> Result<Outcome<V, S>, CollisionError> {
+        let Some(approach) = approach(i, j, normal)? else {
+            return Ok(Outcome::separating());
+        };
+        let e = e(approach.speed());
+        Ok(Outcome {
+            impulse: finite_impulse(approach.n * approach.normal_impulse(e))?,
+            spin_impulse: S::store_omega::<V>(V::Angular::ZERO),
+            regime: Regime::Sliding,
+            dissipated: approach.normal_dissipation(e),
+        })
     }
 }

@@ -65,11 +65,18 @@ impl<V: Vector, R: NormalRestitution> CollisionLaw<V, Spinning> for RoughSpheres
         j: &Body<V, Spinning>,
         normal: UnitVector<V>,
     ) -> Result<Outcome<V, Spinning>, CollisionError> {
-        let Some((approach, slip)) = spinning_approach(i, j, normal)? else {
-            return Ok(Outcome::separating());
-        };
-        let e = self.normal.at(approach.speed());
-        restitution_outcome(&approach, &slip, e, self.beta.get())
+        self.impact(i, j, normal, |speed| self.normal.at(speed))
+    }
+
+    #[inline]
+    fn collide_with_restitution(
+        &self,
+        i: &Body<V, Spinning>,
+        j: &Body<V, Spinning>,
+        normal: UnitVector<V>,
+        e_n: f64,
+    ) -> Result<Outcome<V, Spinning>, CollisionError> {
+        self.impact(i, j, normal, |_| e_n)
     }
 
     #[inline]
@@ -82,5 +89,23 @@ impl<V: Vector, R: NormalRestitution> CollisionLaw<V, Spinning> for RoughSpheres
     #[inline]
     fn conserves_energy(&self) -> bool {
         self.normal.is_elastic() && self.beta.get().abs() >= 1.0
+    }
+}
+
+impl<R: NormalRestitution> RoughSpheres<R> {
+    /// The impulse with normal restitution `e(approach speed)`.
+    #[inline]
+    fn impact<V: Vector>(
+        &self,
+        i: &Body<V, Spinning>,
+        j: &Body<V, Spinning>,
+        normal: UnitVector<V>,
+        e: impl FnOnce(f64) -> f64,
+    ) -> Result<Outcome<V, Spinning>, CollisionError> {
+        let Some((approach, slip)) = spinning_approach(i, j, normal)? else {
+            return Ok(Outcome::separating());
+        };
+        let e = e(approach.speed());
+        restitution_outcome(&approach, &slip, e, self.beta.get())
     }
 }

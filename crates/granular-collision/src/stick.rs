@@ -57,14 +57,39 @@ impl<V: Vector, R: NormalRestitution> CollisionLaw<V, Spinning> for Stick<R> {
         j: &Body<V, Spinning>,
         normal: UnitVector<V>,
     ) -> Result<Outcome<V, Spinning>, CollisionError> {
-        let Some((approach, slip)) = spinning_approach(i, j, normal)? else {
-            return Ok(Outcome::separating());
-        };
-        restitution_outcome(&approach, &slip, self.normal.at(approach.speed()), 0.0)
+        self.impact(i, j, normal, |speed| self.normal.at(speed))
+    }
+
+    #[inline]
+    fn collide_with_restitution(
+        &self,
+        i: &Body<V, Spinning>,
+        j: &Body<V, Spinning>,
+        normal: UnitVector<V>,
+        e_n: f64,
+    ) -> Result<Outcome<V, Spinning>, CollisionError> {
+        self.impact(i, j, normal, |_| e_n)
     }
 
     #[inline]
     fn restitution(&self, approach_speed: f64) -> f64 {
         self.normal.at(approach_speed)
+    }
+}
+
+impl<R: NormalRestitution> Stick<R> {
+    /// The impulse with normal restitution `e(approach speed)`.
+    #[inline]
+    fn impact<V: Vector>(
+        &self,
+        i: &Body<V, Spinning>,
+        j: &Body<V, Spinning>,
+        normal: UnitVector<V>,
+        e: impl FnOnce(f64) -> f64,
+    ) -> Result<Outcome<V, Spinning>, CollisionError> {
+        let Some((approach, slip)) = spinning_approach(i, j, normal)? else {
+            return Ok(Outcome::separating());
+        };
+        restitution_outcome(&approach, &slip, e(approach.speed()), 0.0)
     }
 }

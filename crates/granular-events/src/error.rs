@@ -70,6 +70,10 @@ pub enum EventsError {
         /// Which criterion fired.
         reason: CollapseReason,
     },
+    /// An earlier call stopped at this error; the engine refuses to run on (its
+    /// predictions may be stale). The scene shows the state at the error.
+    #[error("the engine stopped at an earlier error and runs no further: {0}")]
+    Halted(Box<EventsError>),
     /// The resting-contact remedy was chosen, but the particle whose collapse the detector
     /// saw coming touches no fixed floor: it is collapsing onto other particles (the upper
     /// layers of a pile), which [`CollapsePolicy::Rest`](crate::CollapsePolicy::Rest)

@@ -18,13 +18,17 @@ pub struct Stats {
     pub crossings: u64,
     /// Predictions found stale (a partner collided since) when they came up.
     pub stale: u64,
+    /// Pair contacts without approach ([`EventKind::Graze`](crate::EventKind::Graze)): no
+    /// impulse, not collisions.
+    pub grazes: u64,
     /// Collision virial Σ J·r_ij over particle–particle collisions (J the impulse on i,
     /// r_ij = r_i − r_j at contact).
     pub virial: f64,
-    /// Kinetic energy dissipated by collisions.
+    /// Kinetic energy dissipated by collisions, and by floors stopping the normal motion of
+    /// particles resting on them.
     pub dissipated: f64,
-    /// ∫ E_kin dt of the translational kinetic energy (exact without gravity, where E_kin
-    /// changes only at collisions).
+    /// ∫ E_kin dt of the translational kinetic energy, exact also under gravity (between
+    /// events E_kin is then a quadratic in time).
     pub kinetic_integral: f64,
     /// Wall-clock seconds spent.
     pub wall_seconds: f64,
@@ -87,6 +91,7 @@ impl Stats {
         self.wall_collisions += other.wall_collisions;
         self.crossings += other.crossings;
         self.stale += other.stale;
+        self.grazes += other.grazes;
         self.virial += other.virial;
         self.dissipated += other.dissipated;
         self.kinetic_integral += other.kinetic_integral;

@@ -80,7 +80,7 @@
 //!     .build()?;
 //! let t_tot = (2.0 * h).sqrt() * (1.0 + e) / (1.0 - e);
 //! engine.advance_to(1.5 * t_tot)?;
-//! assert!(engine.is_resting(0));
+//! assert_eq!(engine.is_resting(0), Some(true));
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 //!

@@ -335,7 +335,7 @@ fn events(o: &Options, policy: CollapsePolicy) -> Result<Outcome, String> {
                 if let EventKind::WallCollision { .. } = ev.kind {
                     bounces.push(ev.time);
                 }
-                if resting.is_none() && engine.is_resting(0) {
+                if resting.is_none() && engine.is_resting(0) == Some(true) {
                     resting = Some((ev.time, bounces.len()));
                 }
             }

@@ -280,6 +280,18 @@ pub enum EventKind {
         particle: usize,
         /// The wall (index in the scene).
         wall: usize,
+        /// The face of an [`AxisBox`](granular_scene::wall::AxisBox) it hit (index into
+        /// its `faces()`, ordered −x, +x, −y, +y(, −z, +z)); `None` for other walls.
+        face: Option<usize>,
+    },
+    /// Particles `i` and `j` touched without approaching (a grazing contact, or a pair left
+    /// in contact by a perfectly inelastic collision): no impulse, not counted as a
+    /// collision, not seen by the collapse detector.
+    Graze {
+        /// First particle.
+        i: usize,
+        /// Second particle.
+        j: usize,
     },
     /// A particle moved to the next cell of the cell list.
     CellCrossing {
@@ -570,6 +582,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         // not kept. The wall law only matters when there are walls.
         let conserves_energy = CollisionLaw::<V, S>::conserves_energy(&self.law)
             && (scene.walls().is_empty() || CollisionLaw::<V, S>::conserves_energy(&self.wall_law));
+        let (walls, wall_ids) = engine_walls(&scene);
+        let has_gravity = gravity.length_squared() > 0.0;
+        let pinned = if has_gravity && inv_mass.contains(&0.0) {
+            inv_mass.iter().map(|&w| w == 0.0).collect()
+        } else {
+            Vec::new()
+        };
+        let all_images = (0..V::DIM).any(|a| periodic[a] && cells.dims[a] < 4);
         let mut engine = EventDriven {
             uniform_body,
             uniform_radius: same(&radius).map(|a| 2.0 * a),
@@ -581,7 +601,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
                 .collect(),
             omega: order.iter().map(|&i| p.omegas()[i as usize]).collect(),
             rank,
-            walls: scene.walls().to_vec(),
+            walls,
+            wall_ids,
+            pinned,
+            all_images,
+            scratch: Vec::new(),
+            parted: vec![(u32::MAX, 0); n],
+            halted: None,
+            drift_power: 0.0,
+            drift_rate: 0.0,
             scene,
             law: self.law,
             wall_law: self.wall_law,
@@ -593,7 +621,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             cells,
             images,
             gravity,
-            has_gravity: gravity.length_squared() > 0.0,
+            has_gravity,
             lookahead,
             detector: self.detector,
             tracks: if conserves_energy {
@@ -619,11 +647,33 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             },
             since_renumbered: 0,
         };
+        engine.resync_energy();
         for i in 0..n {
             engine.predict(i);
         }
         Ok(engine)
     }
+}
+
+/// The walls of `scene` as the engine handles them, each face of a box a plane of its own,
+/// with the scene's wall index and face of each.
+type EngineWalls<V> = (Vec<SceneWall<V>>, Vec<(usize, Option<usize>)>);
+
+fn engine_walls<V: ParryVector, S: Spin>(scene: &Scene<V, S>) -> EngineWalls<V> {
+    let mut walls = Vec::new();
+    let mut ids = Vec::new();
+    for (w, wall) in scene.walls().iter().enumerate() {
+        if let WallKind::Box(b) = &wall.kind {
+            for (f, face) in b.faces().iter().enumerate() {
+                walls.push(SceneWall::new(*face).material(wall.material));
+                ids.push((w, Some(f)));
+            }
+        } else {
+            walls.push(wall.clone());
+            ids.push((w, None));
+        }
+    }
+    (walls, ids)
 }
 
 /// The grid region of a scene without a domain: the particles' bounding box and any box
@@ -738,7 +788,28 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     inv_mass: Vec<f64>,
     inv_inertia: Vec<S::InvInertia>,
     omega: Vec<S::Omega<V>>,
+    /// The walls as the engine sees them: each face of a box a plane of its own, so that
+    /// resting on a floor suppresses that face only.
     walls: Vec<SceneWall<V>>,
+    /// The scene's wall and box face of each of [`Self::walls`].
+    wall_ids: Vec<(usize, Option<usize>)>,
+    /// Immovable particles under gravity (they do not fall); empty when there are none.
+    pinned: Vec<bool>,
+    /// Whether some periodic axis has fewer than four cells: pairs then try every image.
+    all_images: bool,
+    /// Scratch: the neighbours of a scan over every image.
+    scratch: Vec<u32>,
+    /// The partner of each particle's last collision and that partner's collision counter
+    /// after it (`u32::MAX`: none). While neither collides again their relative motion is
+    /// straight and not approaching, so the pair cannot touch again: it is not predicted
+    /// (a pair left touching by e = 0 would otherwise collide again at once, by roundoff).
+    parted: Vec<(u32, u32)>,
+    /// The error that stopped a run: every later call is refused with it.
+    halted: Option<EventsError>,
+    /// Under gravity, g·Σ m v over the movable particles (the rate of change of E_kin
+    /// between events) and Σ m g·a (its rate of change), for the exact ∫E_kin dt.
+    drift_power: f64,
+    drift_rate: f64,
     /// Internal index of each scene particle (the scene index of an internal particle is
     /// the label of its place in the agenda).
     rank: Vec<u32>,
@@ -784,11 +855,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         &self.totals
     }
 
-    /// Particle–particle and particle–wall collisions of particle `i` so far.
+    /// Particle–particle and particle–wall collisions of particle `i` so far; `None` if
+    /// there is no particle `i`.
     #[must_use]
-    pub fn collisions_of(&self, i: usize) -> u64 {
-        let k = self.rank[i] as usize;
-        u64::from(self.collisions_high[k]) << 32 | u64::from(self.state[k].own)
+    pub fn collisions_of(&self, i: usize) -> Option<u64> {
+        let k = *self.rank.get(i)? as usize;
+        Some(u64::from(self.collisions_high[k]) << 32 | u64::from(self.state[k].own))
     }
 
     /// Translational kinetic energy now (kept up to date at every collision).
@@ -806,21 +878,54 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.kinetic
     }
 
-    /// Whether particle `i` is in resting contact with a floor.
+    /// Whether particle `i` is in resting contact with a floor; `None` if there is no
+    /// particle `i`.
     #[must_use]
-    pub fn is_resting(&self, i: usize) -> bool {
-        self.resting
-            .get(self.rank[i] as usize)
-            .is_some_and(|n| n.length_squared() > 0.0)
+    pub fn is_resting(&self, i: usize) -> Option<bool> {
+        let k = *self.rank.get(i)? as usize;
+        Some(
+            self.resting
+                .get(k)
+                .is_some_and(|n| n.length_squared() > 0.0),
+        )
     }
 
-    /// Pressure from the collision virial over `stats`, for a scene with a domain (its
-    /// volume); `None` without one.
+    /// Potential energy in the scene's gravity now, −Σ m g·r over the movable particles
+    /// (zero at the origin, positions as the scene holds them); 0 without gravity.
     #[must_use]
-    pub fn pressure(&self, stats: &Stats) -> Option<f64> {
-        let (lo, hi) = self.scene.boundaries().domain?;
-        let volume: f64 = (0..V::DIM).map(|a| (hi - lo).get(a)).product();
-        Some(stats.pressure(volume, V::DIM))
+    pub fn potential_energy(&self) -> f64 {
+        if !self.has_gravity {
+            return 0.0;
+        }
+        (0..self.state.len())
+            .filter(|&i| self.inv_mass[i] > 0.0)
+            .map(|i| {
+                let (x, _) = self.state[i].at(self.time, self.accel(i), true);
+                -self.gravity.dot(x) / self.inv_mass[i]
+            })
+            .sum()
+    }
+
+    /// Pressure from the collision virial over `stats`: (2⟨E_kin⟩/d + Σ J·r/(d Δt))/V.
+    ///
+    /// # Errors
+    /// [`EventsError::Unsupported`] unless the scene is a box periodic along every axis
+    /// without walls or gravity: the formula is the pressure of a homogeneous system, and
+    /// forces from walls or gravity add virial terms it does not hold.
+    pub fn pressure(&self, stats: &Stats) -> Result<f64, EventsError> {
+        let b = self.scene.boundaries();
+        let periodic = b.periodic[..V::DIM].iter().all(|&p| p);
+        match b.domain {
+            Some((lo, hi)) if periodic && self.walls.is_empty() && !self.has_gravity => {
+                let volume: f64 = (0..V::DIM).map(|a| (hi - lo).get(a)).product();
+                Ok(stats.pressure(volume, V::DIM))
+            }
+            _ => Err(EventsError::Unsupported(
+                "the collision-virial pressure needs a box periodic along every axis, without \
+                 walls or gravity (their forces add virial terms it does not hold)"
+                    .into(),
+            )),
+        }
     }
 
     /// Advances to each time of `times` in turn (sampling events at user times) and calls
@@ -840,9 +945,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         Ok(())
     }
 
-    /// Acceleration of particle `i` (gravity, minus its normal part while resting).
+    /// Acceleration of particle `i` (gravity, minus its normal part while resting; none
+    /// for an immovable particle).
     #[inline]
     fn accel(&self, i: usize) -> V {
+        if self.pinned.get(i).is_some_and(|&p| p) {
+            return V::ZERO;
+        }
         match self.resting.get(i) {
             Some(&n) if n.length_squared() > 0.0 => self.gravity - n * self.gravity.dot(n),
             _ => self.gravity,
@@ -934,7 +1043,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             Some(_) => self.agenda[i].best(),
             None => Best::NONE,
         };
-        let resting_any = !self.resting.is_empty();
+        let odd_any = !self.resting.is_empty() || !self.pinned.is_empty();
         let only = match layer {
             Some((axis, dir)) => self
                 .cells
@@ -949,6 +1058,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 .gather(self.agenda[i].place.cell, only, &mut self.near);
             let uniform = self.uniform_radius.is_some();
             best = match (self.has_gravity, wraps, uniform) {
+                _ if self.all_images => self.scan_all_images(i, best),
                 (false, false, true) => self.scan_pairs::<false, false, true>(i, false, best),
                 (false, true, true) => self.scan_pairs::<false, true, true>(i, false, best),
                 (true, false, true) => self.scan_pairs::<true, false, true>(i, false, best),
@@ -958,12 +1068,12 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 (true, false, false) => self.scan_pairs::<true, false, false>(i, false, best),
                 (true, true, false) => self.scan_pairs::<true, true, false>(i, false, best),
             };
-            if !self.near.parts().1.is_empty() {
+            if !self.all_images && !self.near.parts().1.is_empty() {
                 best = self.scan_pairs::<true, true, false>(i, true, best);
             }
         }
-        if resting_any {
-            best = self.predict_resting_pairs(i, best);
+        if odd_any {
+            best = self.predict_accelerated_pairs(i, best);
         }
         if layer.is_some() && best.first.kind != Kind::Recheck {
             // Walls do not change when a particle changes cell.
@@ -1028,8 +1138,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     ) -> Best {
         let now = self.time;
         let me = self.state[i];
-        let resting_any = !self.resting.is_empty();
+        let odd_any = !self.resting.is_empty() || !self.pinned.is_empty();
         let count_i = me.own;
+        let parted = self.parted[i];
         // Equal radii (the common case): one contact distance, no load of radii at all.
         let (a_i, sigma) = match self.uniform_radius {
             Some(sigma) if UNIFORM => (0.0, sigma),
@@ -1042,6 +1153,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             images,
             radius,
             resting,
+            pinned,
             gravity,
             near,
             ..
@@ -1083,13 +1195,19 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             out[k] = (j, q);
             k += usize::from(q.touches() & (!GRAVITY || j as usize != i));
         }
+        let odd = |k: usize| {
+            resting.get(k).is_some_and(|n| n.length_squared() > 0.0)
+                || pinned.get(k).is_some_and(|&p| p)
+        };
         for &(j, q) in &touching[..k] {
             let j = j as usize;
-            if resting_any
-                && (resting[i].length_squared() > 0.0 || resting[j].length_squared() > 0.0)
-            {
-                // A resting partner has a different acceleration: no longer free flight
-                // (see `predict_resting_pairs`).
+            if parted == (j as u32, state[j].own) {
+                // Parted by their last collision and neither collided since.
+                continue;
+            }
+            if odd_any && (odd(i) || odd(j)) {
+                // A resting or immovable partner has a different acceleration: no longer
+                // free flight (see `predict_accelerated_pairs`).
                 continue;
             }
             let t = now + q.root();
@@ -1117,6 +1235,98 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             }
         }
         best
+    }
+
+    /// Pair predictions of particle `i` against the gathered neighbours (in place and
+    /// spilled) through every periodic image that can touch, for grids with fewer than four
+    /// cells along a periodic axis. There the nearest image when the pair is predicted need
+    /// not be the one that collides before either particle leaves its cell. Positions stay
+    /// within the box, so separations along a periodic axis lie in (−L, L) and, with
+    /// σ < L/2, only the offsets −L, 0, +L can reach contact; other periodic axes take the
+    /// minimum image as usual.
+    fn scan_all_images(&mut self, i: usize, mut best: Best) -> Best {
+        let now = self.time;
+        let me = self.state[i];
+        let g = self.gravity;
+        let mut members = core::mem::take(&mut self.scratch);
+        members.clear();
+        {
+            let (inline, spill, _) = self.near.parts();
+            members.extend_from_slice(inline);
+            members.extend_from_slice(spill);
+        }
+        let few: [bool; 3] = core::array::from_fn(|a| {
+            a < V::DIM && self.images.any && !self.cells.layers_distinct(a)
+        });
+        let length = self.images.length;
+        for &j in &members {
+            let j = j as usize;
+            if j == i
+                || self.is_odd(i)
+                || self.is_odd(j)
+                || self.parted[i] == (j as u32, self.state[j].own)
+            {
+                continue;
+            }
+            let (pj, vj) = self.state[j].at(now, g, self.has_gravity);
+            let sigma = self.radius[i] + self.radius[j];
+            let raw = me.pos - pj;
+            // Minimum image along the axes of many cells, none yet along the others.
+            let mut base = self.images.nearest(raw);
+            for a in (0..V::DIM).filter(|&a| few[a]) {
+                base.set(a, raw.get(a));
+            }
+            let dv = me.vel - vj;
+            let mut soonest = f64::INFINITY;
+            for offset in image_offsets(few) {
+                let dr = base + V::from_fn(|a| offset[a] * length.get(a));
+                let q = Quadratic::of(dr, dv, sigma);
+                if q.touches() {
+                    soonest = soonest.min(q.root());
+                }
+            }
+            if soonest.is_finite() {
+                best = self.offer_pair(i, j, now + soonest, best);
+            }
+        }
+        self.scratch = members;
+        best
+    }
+
+    /// Offers the pair time `t` of `i` and `j` to both (to `j` only where it is news).
+    fn offer_pair(&mut self, i: usize, j: usize, t: f64, mut best: Best) -> Best {
+        best.offer(Slot {
+            time: t,
+            partner: j as u32,
+            count: self.state[j].own,
+            kind: Kind::Pair,
+        });
+        if t < f64::from(self.state[j].event) {
+            let mut theirs = self.agenda[j].best();
+            let first = theirs.first.time;
+            theirs.offer(Slot {
+                time: t,
+                partner: i as u32,
+                count: self.state[i].own,
+                kind: Kind::Pair,
+            });
+            self.agenda[j].set_best(theirs);
+            self.state[j].event = bound_above(theirs.second.time);
+            if t < first {
+                self.queue.set(j, t.min(self.agenda[j].cross_time));
+            }
+        }
+        best
+    }
+
+    /// Whether particle `i` accelerates differently from the scene's gravity (resting on
+    /// a floor, or immovable under gravity).
+    #[inline]
+    fn is_odd(&self, i: usize) -> bool {
+        self.resting
+            .get(i)
+            .is_some_and(|n| n.length_squared() > 0.0)
+            || self.pinned.get(i).is_some_and(|&p| p)
     }
 
     /// Makes `best` particle `i`'s predicted events and files the first in the calendar.
@@ -1189,8 +1399,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             Kind::Pair => {
                 let j = slot.partner as usize;
                 if self.state[j].own == slot.count {
-                    self.pair_collision(i, j)?;
-                    EventKind::Collision { i, j }
+                    if self.pair_collision(i, j)? {
+                        EventKind::Collision { i, j }
+                    } else {
+                        EventKind::Graze { i, j }
+                    }
                 } else {
                     self.run.stale += 1;
                     let second = self.agenda[i].best().second;
@@ -1215,6 +1428,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 EventKind::WallCollision {
                     particle: i,
                     wall: slot.partner as usize,
+                    face: None,
                 }
             }
             Kind::Recheck => {
@@ -1225,19 +1439,31 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         })
     }
 
-    /// Processes the earliest event if it happens no later than `limit` and returns it;
-    /// `None` (and nothing done) otherwise. For event logs: unlike
-    /// [`advance_to`](Engine::advance_to) it leaves the other particles' states delayed,
-    /// so [`scene`](Engine::scene) is current only after the next `advance_to`.
+    /// Processes the earliest event if it happens no later than `limit` (`f64::INFINITY`:
+    /// whenever it comes) and returns it; `None` (and nothing done) otherwise, also when no
+    /// event lies ahead at all. For event logs: unlike [`advance_to`](Engine::advance_to)
+    /// it leaves the other particles' states delayed, so [`scene`](Engine::scene) is
+    /// current only after the next `advance_to`.
     ///
     /// # Errors
-    /// As [`advance_to`](Engine::advance_to).
+    /// A NaN or −∞ `limit` ([`EventsError::BackwardsInTime`], nothing done), else as
+    /// [`advance_to`](Engine::advance_to).
     pub fn step(&mut self, limit: f64) -> Result<Option<Event>, EventsError> {
+        if let Some(cause) = &self.halted {
+            return Err(EventsError::Halted(Box::new(cause.clone())));
+        }
+        if limit.is_nan() || limit == f64::NEG_INFINITY {
+            return Err(BackwardsInTime {
+                now: self.time,
+                target: limit,
+            }
+            .into());
+        }
         self.renumber_if_due();
         let Some((i, t)) = self.queue.earliest() else {
             return Ok(None);
         };
-        if t > limit {
+        if t > limit || t == f64::INFINITY {
             return Ok(None);
         }
         self.run = Stats {
@@ -1249,11 +1475,51 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.time = t;
         let kind = self.process(i);
         self.totals.absorb(&self.run);
+        if let Err(e) = &kind {
+            self.halt(e);
+        }
         Ok(Some(Event {
             time: t,
             kind: self.in_user_numbering(kind?),
         }))
     }
+
+    /// Stops the engine after error `e` of a run: the scene shows the state at the error,
+    /// and every later call is refused with the error (a retry would run on predictions the
+    /// failed event left stale).
+    #[cold]
+    fn halt(&mut self, e: &EventsError) {
+        self.synchronise();
+        self.halted = Some(e.clone());
+    }
+
+    /// E_kin and its rate of change under gravity computed afresh from the states (they
+    /// are otherwise carried from event to event).
+    fn resync_energy(&mut self) {
+        let (mut kinetic, mut power, mut rate) = (0.0, 0.0, 0.0);
+        for i in (0..self.state.len()).filter(|&i| self.inv_mass[i] > 0.0) {
+            let a = self.accel(i);
+            let (_, v) = self.state[i].at(self.time, a, self.has_gravity);
+            let m = 1.0 / self.inv_mass[i];
+            kinetic += 0.5 * m * v.length_squared();
+            power += m * self.gravity.dot(v);
+            rate += m * self.gravity.dot(a);
+        }
+        self.kinetic = kinetic;
+        (self.drift_power, self.drift_rate) = if self.has_gravity {
+            (power, rate)
+        } else {
+            (0.0, 0.0)
+        };
+    }
+}
+
+/// The image offsets (in box lengths) to try: −1, 0, +1 along the `few` axes, 0 elsewhere.
+fn image_offsets(few: [bool; 3]) -> impl Iterator<Item = [f64; 3]> {
+    let span = move |a: usize| if few[a] { -1..=1 } else { 0..=0 };
+    span(0).flat_map(move |x| {
+        span(1).flat_map(move |y| span(2).map(move |z| [f64::from(x), f64::from(y), f64::from(z)]))
+    })
 }
 
 /// True if `wall` is the floor of normal `floor` on which the particle rests.
@@ -1277,6 +1543,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
     }
 
     fn advance_to(&mut self, t: f64) -> Result<Stats, EventsError> {
+        if let Some(cause) = &self.halted {
+            return Err(EventsError::Halted(Box::new(cause.clone())));
+        }
         BackwardsInTime::check(self.time, t)?;
         let clock = Instant::now();
         self.run = Stats {
@@ -1290,9 +1559,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
             self.time = t;
         }
         self.synchronise();
+        if self.has_gravity {
+            self.resync_energy();
+        }
         self.run.end = self.time;
         self.run.wall_seconds = clock.elapsed().as_secs_f64();
         self.totals.absorb(&self.run);
+        if let Err(e) = &result {
+            self.halted = Some(e.clone());
+        }
         result.map(|()| self.run)
     }
 }
@@ -1314,9 +1589,19 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         Ok(())
     }
 
-    /// Accumulates ∫E_kin dt up to `t`.
+    /// Accumulates ∫E_kin dt up to `t`. Under gravity E_kin changes between events too:
+    /// dE_kin/dt = g·Σ m v = P and dP/dt = Σ m g·a = R are carried along, so that
+    /// E_kin(t₀ + s) = E_kin + P s + R s²/2 is integrated exactly.
     #[inline]
     fn kinetic_step(&mut self, t: f64) {
-        self.run.kinetic_integral += self.kinetic * (t - self.time);
+        let s = t - self.time;
+        if self.has_gravity {
+            let (p, r) = (self.drift_power, self.drift_rate);
+            self.run.kinetic_integral += s * (self.kinetic + s * (0.5 * p + s * r / 6.0));
+            self.kinetic += s * (p + 0.5 * s * r);
+            self.drift_power += s * r;
+        } else {
+            self.run.kinetic_integral += self.kinetic * s;
+        }
     }
 }

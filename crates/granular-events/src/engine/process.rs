@@ -2,7 +2,7 @@
 //! contacts.
 
 use granular_collision::{Body, CollisionLaw, Outcome};
-use granular_core::{Spin, UnitVector, Vector};
+use granular_core::{Spin, UnitVector};
 use granular_scene::wall::{Impact, conservative_advancement};
 use granular_scene::{ParryVector, Wall};
 
@@ -25,7 +25,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.elastic_below.is_some_and(|v| speed < v)
     }
 
-    pub(super) fn pair_collision(&mut self, i: usize, j: usize) -> Result<(), EventsError> {
+    /// The collision of `i` and `j`, now in contact; false if they do not approach (a
+    /// graze: nothing changes).
+    pub(super) fn pair_collision(&mut self, i: usize, j: usize) -> Result<bool, EventsError> {
         self.bring(i);
         self.bring(j);
         let dr = self.images.nearest(self.state[i].pos - self.state[j].pos);
@@ -42,15 +44,31 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let (mut bi, mut bj) = (self.body(i), self.body(j));
         let dv = bi.velocity - bj.velocity;
         let g_n = dv.dot(n);
+        let straight = !(self.is_odd(i) || self.is_odd(j));
+        if g_n > 0.0 || (g_n == 0.0 && straight) {
+            // Touching without approach (or, for pairs in straight relative motion, exactly
+            // tangent): no impulse, no collision. A straight pair can then not touch again
+            // before one of them collides.
+            if straight {
+                self.parted[i] = (j as u32, self.state[j].own);
+                self.parted[j] = (i as u32, self.state[i].own);
+            }
+            self.run.grazes += 1;
+            self.predict(i);
+            self.predict(j);
+            return Ok(false);
+        }
         let ke_before = self.pair_energy(&bi, &bj);
-        let (impulse, dissipated) = if self.forced_elastic(i, Some(j), -g_n) {
-            elastic(&mut bi, &mut bj, n)
+        let normal = UnitVector::new_unchecked(n);
+        let outcome: Outcome<V, S> = if self.forced_elastic(i, Some(j), -g_n) {
+            self.law.collide_with_restitution(&bi, &bj, normal, 1.0)?
         } else {
-            let outcome: Outcome<V, S> =
-                self.law.collide(&bi, &bj, UnitVector::new_unchecked(n))?;
-            outcome.apply(&mut bi, &mut bj);
-            (outcome.impulse, outcome.dissipated)
+            self.law.collide(&bi, &bj, normal)?
         };
+        outcome.apply(&mut bi, &mut bj);
+        let (impulse, dissipated) = (outcome.impulse, outcome.dissipated);
+        self.drift(i, bi.velocity);
+        self.drift(j, bj.velocity);
         self.state[i].vel = bi.velocity;
         self.state[j].vel = bj.velocity;
         self.omega[i] = bi.omega;
@@ -62,6 +80,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.since_renumbered += 1;
         self.count_collision(i);
         self.count_collision(j);
+        (self.parted[i], self.parted[j]) = if straight {
+            ((j as u32, self.state[j].own), (i as u32, self.state[i].own))
+        } else {
+            ((u32::MAX, 0), (u32::MAX, 0))
+        };
         if !self.resting.is_empty() {
             self.after_hit_while_resting(i);
             self.after_hit_while_resting(j);
@@ -74,7 +97,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
         self.predict(i);
         self.predict(j);
-        Ok(())
+        Ok(true)
+    }
+
+    /// Carries g·Σ m v along when particle `i`'s velocity changes to `after`.
+    #[inline]
+    fn drift(&mut self, i: usize, after: V) {
+        if self.has_gravity && self.inv_mass[i] > 0.0 {
+            self.drift_power += self.gravity.dot(after - self.state[i].vel) / self.inv_mass[i];
+        }
     }
 
     /// One more collision of particle `i`: its predictions dated before are stale.
@@ -94,21 +125,26 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let mut bw = Body::wall(c.wall_velocity);
         let ke_before = self.pair_energy(&bi, &bw);
         let g_n = (bi.velocity - c.wall_velocity).dot(c.normal);
-        let dissipated = if self.forced_elastic(i, None, -g_n) {
-            elastic(&mut bi, &mut bw, c.normal).1
+        // Every wall contact the time-of-impact query reports is an impact, also one that
+        // leaves at a roundoff speed: under gravity such a particle returns within a time
+        // that rounds to zero, the resting contact the collapse detector must see.
+        let normal = UnitVector::new_unchecked(c.normal);
+        let outcome: Outcome<V, S> = if self.forced_elastic(i, None, -g_n) {
+            self.wall_law
+                .collide_with_restitution(&bi, &bw, normal, 1.0)?
         } else {
-            let outcome: Outcome<V, S> =
-                self.wall_law
-                    .collide(&bi, &bw, UnitVector::new_unchecked(c.normal))?;
-            outcome.apply(&mut bi, &mut bw);
-            outcome.dissipated
+            self.wall_law.collide(&bi, &bw, normal)?
         };
+        outcome.apply(&mut bi, &mut bw);
+        let dissipated = outcome.dissipated;
+        self.drift(i, bi.velocity);
         self.state[i].vel = bi.velocity;
         self.omega[i] = bi.omega;
         self.kinetic += self.pair_energy(&bi, &bw) - ke_before;
         self.run.dissipated += dissipated;
         self.run.wall_collisions += 1;
         self.count_collision(i);
+        self.parted[i] = (u32::MAX, 0);
         if self.tracks.is_empty() {
             self.check_stall_globally(i, None)?;
         } else {
@@ -158,6 +194,20 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 self.policy = CollapsePolicy::Fail;
             }
             CollapsePolicy::Rest => {
+                if self.is_odd(i) {
+                    // Already resting (or immovable): a particle collapsing onto it cannot
+                    // rest there, and a collapse along the floor (against a side wall)
+                    // resting cannot stop.
+                    return Err(match partner {
+                        Some(j) if !self.is_odd(j) => EventsError::CannotRest {
+                            particle: self.user(j),
+                            partner: Some(self.user(i)),
+                            time: self.time,
+                            reason,
+                        },
+                        _ => self.collapse(i, partner, reason),
+                    });
+                }
                 if !self.put_to_rest(i) {
                     return Err(EventsError::CannotRest {
                         particle: self.user(i),
@@ -239,12 +289,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             self.resting = vec![V::ZERO; self.state.len()];
         }
         self.resting[i] = n;
-        let v = self.state[i].vel;
         let w = self.inv_mass[i];
         if w > 0.0 {
-            let after = v - n * v.dot(n);
-            self.kinetic += 0.5 * (after.length_squared() - v.length_squared()) / w;
-            self.state[i].vel = after;
+            // The floor now takes the normal part of gravity: Σ m g·a loses m (g·n)².
+            self.drift_rate -= self.gravity.dot(n).powi(2) / w;
+            self.absorb_normal_velocity(i, n);
         }
         true
     }
@@ -258,25 +307,41 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
         let v = self.state[i].vel;
         let vn = v.dot(n);
+        let w = self.inv_mass[i];
         if vn > 0.0 {
             self.resting[i] = V::ZERO;
-        } else if self.inv_mass[i] > 0.0 {
-            let after = v - n * vn;
-            self.kinetic += 0.5 * (after.length_squared() - v.length_squared()) / self.inv_mass[i];
-            self.state[i].vel = after;
+            if w > 0.0 {
+                self.drift_rate += self.gravity.dot(n).powi(2) / w;
+            }
+        } else if w > 0.0 {
+            self.absorb_normal_velocity(i, n);
         }
     }
 
-    /// Pair times where a partner rests (their relative acceleration is the normal part of
-    /// gravity, so the contact condition is a quartic): conservative advancement on the
-    /// exact gap, up to the current best time or the look-ahead (then a re-check).
-    pub(super) fn predict_resting_pairs(&mut self, i: usize, mut best: Best) -> Best {
+    /// The floor of normal `n` stops resting particle `i`'s motion into it: the kinetic
+    /// energy of that motion counts as dissipated.
+    fn absorb_normal_velocity(&mut self, i: usize, n: V) {
+        let v = self.state[i].vel;
+        let after = v - n * v.dot(n);
+        let change = 0.5 * (after.length_squared() - v.length_squared()) / self.inv_mass[i];
+        self.kinetic += change;
+        self.run.dissipated -= change;
+        self.drift(i, after);
+        self.state[i].vel = after;
+    }
+
+    /// Pair times where a partner rests or is immovable under gravity (their relative
+    /// acceleration is not zero, so the contact condition is a quartic): conservative
+    /// advancement on the exact gap, up to the current best time or the look-ahead (then a
+    /// re-check).
+    pub(super) fn predict_accelerated_pairs(&mut self, i: usize, mut best: Best) -> Best {
         let now = self.time;
         let mut partners = Vec::new();
         self.cells
             .for_each_neighbour(i, &self.agenda[i].place, |j| {
-                if self.resting[i].length_squared() > 0.0 || self.resting[j].length_squared() > 0.0
-                {
+                let both_pinned = self.pinned.get(i).is_some_and(|&p| p)
+                    && self.pinned.get(j).is_some_and(|&p| p);
+                if (self.is_odd(i) || self.is_odd(j)) && !both_pinned {
                     partners.push(j);
                 }
             });
@@ -321,20 +386,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     }
 }
 
-/// An elastic, frictionless collision of two bodies along `n` (from j to i), if they
-/// approach: J = −2 m* (g·n) n. Returns the impulse on i and the energy dissipated (0).
-fn elastic<V: Vector, S: Spin>(i: &mut Body<V, S>, j: &mut Body<V, S>, n: V) -> (V, f64) {
-    let g_n = (i.velocity - j.velocity).dot(n);
-    let w = i.inv_mass + j.inv_mass;
-    if g_n >= 0.0 || w <= 0.0 {
-        return (V::ZERO, 0.0);
-    }
-    let impulse = n * (-2.0 * g_n / w);
-    i.velocity += impulse * i.inv_mass;
-    j.velocity -= impulse * j.inv_mass;
-    (impulse, 0.0)
-}
-
 #[cfg(test)]
 mod tests {
     use glam::DVec2;
@@ -356,11 +407,11 @@ mod tests {
         let k = engine.rank[1] as usize;
         engine.state[k].own = u32::MAX - 1;
         engine.count_collision(k);
-        assert_eq!(engine.collisions_of(1), u64::from(u32::MAX));
+        assert_eq!(engine.collisions_of(1), Some(u64::from(u32::MAX)));
         engine.count_collision(k);
-        assert_eq!(engine.collisions_of(1), 1 << 32);
+        assert_eq!(engine.collisions_of(1), Some(1 << 32));
         engine.count_collision(k);
-        assert_eq!(engine.collisions_of(1), (1 << 32) + 1);
-        assert_eq!(engine.collisions_of(0), 0);
+        assert_eq!(engine.collisions_of(1), Some((1 << 32) + 1));
+        assert_eq!(engine.collisions_of(0), Some(0));
     }
 }

@@ -73,6 +73,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         permute(&mut self.agenda, &order);
         permute(&mut self.tracks, &order);
         permute(&mut self.resting, &order);
+        permute(&mut self.pinned, &order);
+        permute(&mut self.parted, &order);
+        for p in &mut self.parted {
+            if p.0 != u32::MAX {
+                p.0 = new_index[p.0 as usize];
+            }
+        }
         for a in &mut self.agenda {
             if a.kind == Kind::Pair {
                 a.partner = new_index[a.partner as usize];
@@ -101,9 +108,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 i: user(i),
                 j: user(j),
             },
-            EventKind::WallCollision { particle, wall } => EventKind::WallCollision {
+            EventKind::WallCollision { particle, wall, .. } => EventKind::WallCollision {
                 particle: user(particle),
-                wall,
+                wall: self.wall_ids[wall].0,
+                face: self.wall_ids[wall].1,
+            },
+            EventKind::Graze { i, j } => EventKind::Graze {
+                i: user(i),
+                j: user(j),
             },
             EventKind::CellCrossing { particle } => EventKind::CellCrossing {
                 particle: user(particle),

@@ -75,7 +75,7 @@ fn with_resting_contact_the_ball_comes_to_rest_at_t_tot() {
         .unwrap();
     let mut rest = None;
     while let Some(ev) = engine.step(2.0 * t_tot).unwrap() {
-        if engine.is_resting(0) && rest.is_none() {
+        if engine.is_resting(0) == Some(true) && rest.is_none() {
             rest = Some(ev.time);
         }
     }

@@ -3,13 +3,22 @@
 
 mod bad_input;
 mod bouncing_ball_collapse;
+mod box_faces_and_resting;
 mod calendars_and_gravity_gas;
 mod common;
+mod contacts_without_approach;
+mod energy_under_gravity;
+mod errors_halt_the_engine;
 mod haff_cooling;
 mod hard_sphere_pressure;
+mod immovable_bodies;
+mod index_arguments;
 mod mcnamara_young_collapse;
 mod newtons_cradle;
+mod periodic_images;
+mod remedies_keep_friction;
 mod resting_bed;
 mod sampling_at_user_times;
 mod spatial_renumbering;
+mod step_limits;
 mod walls_and_gravity;

@@ -72,7 +72,9 @@ fn a_single_layer_of_disks_comes_to_rest_on_the_floor() {
     // potential energy Σ m g y at its minimum n m g a for disks above a floor.
     let potential: f64 = (0..n).map(|i| p.mass(i) * G * p.positions()[i].y).sum();
     let minimum: f64 = (0..n).map(|i| p.mass(i) * G * A).sum();
-    let resting = (0..n).filter(|&i| engine.is_resting(i)).count();
+    let resting = (0..n)
+        .filter(|&i| engine.is_resting(i) == Some(true))
+        .count();
     let vy = p.velocities().iter().map(|v| v.y.abs()).fold(0.0, f64::max);
     eprintln!(
         "{resting}/{n} resting after {} collisions; potential energy {potential:.12} vs minimum \
@@ -108,6 +110,6 @@ fn disks_collapsing_onto_disks_stop_with_a_clear_error() {
     assert!((engine.time() - time).abs() <= f64::EPSILON * time);
     // The named disk is not on the floor: it lies on disks (at least a disk's height up).
     assert!(height > A + A);
-    assert!(!engine.is_resting(particle));
+    assert_eq!(engine.is_resting(particle), Some(false));
     assert!(worst_overlap(p.positions()) <= START_TOLERANCE);
 }
