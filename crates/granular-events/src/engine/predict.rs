@@ -153,6 +153,15 @@ impl Quadratic {
         (self.b < 0.0) & ((self.c <= 0.0) | (self.disc > 0.0))
     }
 
+    /// Whether the pair is at contact distance now, to roundoff (|dr|² − σ² ≤ 10⁻⁹ σ²): for a
+    /// pair parted by its last collision, the image it collided through. Another image of
+    /// the same pair lies at least a box length minus two diameters away, so a parted pair
+    /// may still meet through it (in a small periodic box, or across a sliding boundary).
+    #[inline]
+    pub fn at_contact(&self, sigma: f64) -> bool {
+        self.c <= 1e-9 * sigma * sigma
+    }
+
     /// The time of contact of a pair that [`touches`](Self::touches): 0 if it overlaps,
     /// else the smaller root as c/(−b + √disc), which avoids the cancellation of
     /// (−b − √disc)/|dv|².

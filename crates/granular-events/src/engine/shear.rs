@@ -23,7 +23,7 @@ use granular_collision::CollisionLaw;
 use granular_core::{Spin, Vector};
 use granular_scene::{LeesEdwards, ParryVector};
 
-use super::{Best, EventDriven, Kind, Quadratic, Slot, bound_above};
+use super::{Best, EventDriven, Kind, Quadratic, Slot};
 use crate::calendar::EventCalendar;
 
 /// The sliding boundary of an engine.
@@ -186,7 +186,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 });
             }
             if s.is_finite() {
-                self.offer_pair(i, j, now + s, &mut best);
+                best = self.offer_pair(i, j, now + s, best);
             }
         }
         best
@@ -234,32 +234,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             let row = self.agenda[i].place.cell[sh.gradient];
             row == 0 || row == self.cells.dims[sh.gradient] - 1
         })
-    }
-
-    /// Records the pair time `t` of `i` and `j` in `best` (i's) and, if it is earlier than
-    /// j's second event, in j's predictions too.
-    fn offer_pair(&mut self, i: usize, j: usize, t: f64, best: &mut Best) {
-        best.offer(Slot {
-            time: t,
-            partner: j as u32,
-            count: self.state[j].own,
-            kind: Kind::Pair,
-        });
-        if t < f64::from(self.state[j].event) {
-            let mut theirs = self.agenda[j].best();
-            let first = theirs.first.time;
-            theirs.offer(Slot {
-                time: t,
-                partner: i as u32,
-                count: self.state[i].own,
-                kind: Kind::Pair,
-            });
-            self.agenda[j].set_best(theirs);
-            self.state[j].event = bound_above(theirs.second.time);
-            if t < first {
-                self.queue.set(j, t.min(self.agenda[j].cross_time));
-            }
-        }
     }
 
     /// The particles of the cells adjacent to i's and, when i's cell lies in the first or
