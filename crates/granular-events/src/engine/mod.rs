@@ -492,8 +492,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
     ///
     /// # Errors
     /// Overlapping particles (naming the pair), particles penetrating a wall, non-finite
-    /// state, Lees–Edwards boundaries (not simulated by this engine), a periodic box shorter
-    /// than two diameters, or invalid remedy parameters.
+    /// state, Lees–Edwards boundaries with gravity, walls or fewer than four cells along a
+    /// periodic axis, a periodic box shorter than two diameters, a law table that does not
+    /// cover the scene's materials, or invalid remedy parameters.
     pub fn build(self) -> Result<EventDriven<V, S, L, Q>, EventsError> {
         use granular_core::params::positive;
         let scene = self.scene;
