@@ -279,3 +279,10 @@ proptest! {
         agree::<DVec3>(n, side, rate, if elastic { 1.0 } else { 0.8 }, seed);
     }
 }
+
+/// A case shrunk from the property test: six spheres whose pair, parted by a collision
+/// through the sliding boundary, meets again through another image before either collides.
+#[test]
+fn parted_pair_meets_again_through_another_image() {
+    agree::<DVec3>(6, 5.8868, 0.1111, 0.8, 545_906);
+}
