@@ -18,6 +18,7 @@ mod newtons_cradle;
 mod periodic_images;
 mod remedies_keep_friction;
 mod resting_bed;
+mod restitution_of_speed;
 mod sampling_at_user_times;
 mod spatial_renumbering;
 mod step_limits;
