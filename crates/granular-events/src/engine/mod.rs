@@ -801,8 +801,10 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     scratch: Vec<u32>,
     /// The partner of each particle's last collision and that partner's collision counter
     /// after it (`u32::MAX`: none). While neither collides again their relative motion is
-    /// straight and not approaching, so the pair cannot touch again: it is not predicted
-    /// (a pair left touching by e = 0 would otherwise collide again at once, by roundoff).
+    /// straight and not approaching, so through the image they touch by they only move
+    /// apart: that contact is not predicted again (a pair left touching by e = 0 would
+    /// otherwise collide again at once, by roundoff). Another periodic image may still
+    /// come round and is predicted as usual.
     parted: Vec<(u32, u32)>,
     /// The error that stopped a run: every later call is refused with it.
     halted: Option<EventsError>,
@@ -1201,8 +1203,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         };
         for &(j, q) in &touching[..k] {
             let j = j as usize;
-            if parted == (j as u32, state[j].own) {
-                // Parted by their last collision and neither collided since.
+            if parted == (j as u32, state[j].own) && q.c <= 0.0 {
+                // Still touching after their last collision, neither collided since: their
+                // distance there only grows (another image may still come round).
                 continue;
             }
             if odd_any && (odd(i) || odd(j)) {
@@ -1261,13 +1264,10 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let length = self.images.length;
         for &j in &members {
             let j = j as usize;
-            if j == i
-                || self.is_odd(i)
-                || self.is_odd(j)
-                || self.parted[i] == (j as u32, self.state[j].own)
-            {
+            if j == i || self.is_odd(i) || self.is_odd(j) {
                 continue;
             }
+            let parted = self.parted[i] == (j as u32, self.state[j].own);
             let (pj, vj) = self.state[j].at(now, g, self.has_gravity);
             let sigma = self.radius[i] + self.radius[j];
             let raw = me.pos - pj;
@@ -1281,7 +1281,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             for offset in image_offsets(few) {
                 let dr = base + V::from_fn(|a| offset[a] * length.get(a));
                 let q = Quadratic::of(dr, dv, sigma);
-                if q.touches() {
+                // The image a parted pair still touches through only moves apart.
+                if q.touches() && !(parted && q.c <= 0.0) {
                     soonest = soonest.min(q.root());
                 }
             }
