@@ -882,8 +882,10 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     scratch: Vec<u32>,
     /// The partner of each particle's last collision and that partner's collision counter
     /// after it (`u32::MAX`: none). While neither collides again their relative motion is
-    /// straight and not approaching, so the pair cannot touch again: it is not predicted
-    /// (a pair left touching by e = 0 would otherwise collide again at once, by roundoff).
+    /// straight and not approaching, so through the image they touch by they only move
+    /// apart: that contact is not predicted again (a pair left touching by e = 0 would
+    /// otherwise collide again at once, by roundoff). Another periodic image may still
+    /// come round and is predicted as usual.
     parted: Vec<(u32, u32)>,
     /// The error that stopped a run: every later call is refused with it.
     halted: Option<EventsError>,
