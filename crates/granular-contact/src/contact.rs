@@ -1,7 +1,7 @@
 //! Candidate contacts of a step: sphere–sphere pairs found with a cell grid, sphere–wall
 //! contacts through the scene's walls.
 
-use granular_core::{Spin, Vector};
+use granular_core::{Angular, Spin, Vector};
 use granular_scene::wall::{ParryVector, SceneWall, Wall, WallKind};
 use granular_scene::{Particles, Scene};
 
@@ -29,7 +29,7 @@ pub enum Partner {
 /// The normal points from the partner to particle i (for a wall: from the wall into the
 /// particle); the impulse acts on i, its opposite on the partner.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact<V> {
+pub struct Contact<V: Vector> {
     pub(crate) key: u64,
     pub(crate) i: usize,
     pub(crate) partner: Partner,
@@ -48,6 +48,10 @@ pub struct Contact<V> {
     /// The tensile impulse the contact may carry in this step (cohesive force × h; 0 for
     /// none): the impulse shifted by it, r + hold n, lies in the cone.
     pub(crate) hold: f64,
+    /// The rolling-resistance bound per unit normal impulse, μ_r a* (0 without rolling
+    /// resistance), and the moment impulse against rolling.
+    pub(crate) rolling_arm: f64,
+    pub(crate) moment: V::Angular,
 }
 
 impl<V: Vector> Contact<V> {
@@ -100,6 +104,13 @@ impl<V: Vector> Contact<V> {
         self.state
     }
 
+    /// The moment impulse on particle i against rolling (zero without rolling resistance;
+    /// the opposite one acts on the partner).
+    #[must_use]
+    pub fn rolling_moment(&self) -> V::Angular {
+        self.moment
+    }
+
     /// The Coulomb cone of the contact's material pair.
     #[must_use]
     pub fn cone(&self) -> CoulombCone {
@@ -146,6 +157,8 @@ fn new_contact<V: Vector>(
         state: ContactState::Open,
         cone: CoulombCone::FRICTIONLESS,
         hold: 0.0,
+        rolling_arm: 0.0,
+        moment: V::Angular::ZERO,
     }
 }
 

@@ -94,6 +94,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
     /// Lees–Edwards boundaries (not modelled).
     pub fn new(scene: Scene<V, S>, law: L, settings: Settings) -> Result<Self, ContactError> {
         settings.validate()?;
+        check_solver::<S, L>(&settings)?;
         if scene.boundaries().lees_edwards.is_some() {
             return Err(ContactError::Unsupported("Lees–Edwards boundaries"));
         }
@@ -152,6 +153,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
     /// An invalid setting, as for [`new`](Self::new).
     pub fn set_settings(&mut self, settings: Settings) -> Result<(), ContactError> {
         settings.validate()?;
+        check_solver::<S, L>(&settings)?;
         let a_min = self
             .scene
             .particles()
@@ -493,6 +495,16 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.totals = saved.totals;
         self.wall_forces = saved.wall_forces;
     }
+}
+
+/// Rolling resistance is solved contact by contact, in the Gauss–Seidel sweep only.
+fn check_solver<S: Spin, L: ContactLaw<S>>(settings: &Settings) -> Result<(), ContactError> {
+    if L::ROLLING && settings.solver == Solver::Jacobi {
+        return Err(ContactError::Unsupported(
+            "rolling resistance with the Jacobi solver (use Gauss–Seidel)",
+        ));
+    }
+    Ok(())
 }
 
 /// The error of a solve that stopped at the iteration cap.

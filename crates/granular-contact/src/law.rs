@@ -43,6 +43,18 @@ pub trait ContactLaw<S: Spin>: Clone + Debug + Send + Sync + 'static {
     /// Whether some contacts may pull ([`Cohesive`]); without it no contact does, at no cost.
     const COHESIVE: bool = false;
 
+    /// Whether contacts resist rolling ([`Rolling`]); without it no rolling moment is
+    /// computed.
+    const ROLLING: bool = false;
+
+    /// The rolling-resistance coefficient μ_r of `pair`: the rolling moment is bounded by
+    /// μ_r a* r_n, a* the contact's reduced radius.
+    #[must_use]
+    fn rolling(&self, pair: MaterialPair) -> f64 {
+        let _ = pair;
+        0.0
+    }
+
     /// The largest tensile force a contact of `pair` holds, and the gap below which it
     /// holds it (zero force: no cohesion).
     #[must_use]
@@ -343,5 +355,60 @@ impl ContactLaw<Spinning> for PairwiseFrictional {
     #[inline]
     fn cone(&self, pair: MaterialPair) -> CoulombCone {
         self.entry(pair).1
+    }
+}
+
+/// A frictional law with rolling resistance: a rolling-friction cone on the relative
+/// rolling velocity of the two bodies, as LMGC90's rolling laws. The moment impulse M a
+/// contact exerts against rolling is bounded by |M| ≤ μ_r a* r_n (a* = a_i a_j/(a_i + a_j),
+/// the radius against a wall), and opposes the rolling while it rolls; a contact that does
+/// not roll carries any moment within the bound (docs/theory.md).
+///
+/// ```
+/// use granular_contact::{Frictional, Rolling};
+/// let law = Rolling::new(Frictional::constant(0.0, 0.5)?, 0.05)?;
+/// assert!(Rolling::new(Frictional::constant(0.0, 0.5)?, -0.1).is_err());
+/// # Ok::<(), granular_contact::ContactError>(())
+/// ```
+#[derive(Debug, Clone, PartialEq)]
+pub struct Rolling<L> {
+    law: L,
+    mu_r: f64,
+}
+
+impl<L> Rolling<L> {
+    /// `law` with the rolling-resistance coefficient `mu_r` (dimensionless, ≥ 0).
+    ///
+    /// # Errors
+    /// A negative or non-finite coefficient.
+    pub fn new(law: L, mu_r: f64) -> Result<Self, ContactError> {
+        let mu_r = granular_core::params::non_negative("rolling resistance", mu_r)?;
+        Ok(Self { law, mu_r })
+    }
+}
+
+impl<L: ContactLaw<Spinning>> ContactLaw<Spinning> for Rolling<L> {
+    const FRICTION: bool = true;
+    const COHESIVE: bool = L::COHESIVE;
+    const ROLLING: bool = true;
+
+    #[inline]
+    fn restitution(&self, pair: MaterialPair, approach_speed: f64) -> f64 {
+        self.law.restitution(pair, approach_speed)
+    }
+
+    #[inline]
+    fn cone(&self, pair: MaterialPair) -> CoulombCone {
+        self.law.cone(pair)
+    }
+
+    #[inline]
+    fn cohesion(&self, pair: MaterialPair) -> Cohesion {
+        self.law.cohesion(pair)
+    }
+
+    #[inline]
+    fn rolling(&self, _: MaterialPair) -> f64 {
+        self.mu_r
     }
 }

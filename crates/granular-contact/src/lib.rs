@@ -76,6 +76,7 @@ pub use error::ContactError;
 pub use graph::{ContactState, Coulomb, CoulombCone, Local, Signorini};
 pub use law::{
     Cohesion, Cohesive, ContactLaw, Frictional, Frictionless, MaterialPair, PairwiseFrictional,
+    Rolling,
 };
 pub use local::{Delassus, solve_local, solve_local_normal};
 pub use report::{AdvanceReport, StepReport, Totals};

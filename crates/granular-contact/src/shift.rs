@@ -1,7 +1,7 @@
 //! The unilateral condition each candidate contact obeys in a step, as a shift of its
 //! normal velocity: every case is Signorini's graph 0 ≤ U_{k+1} + b ⊥ r_n ≥ 0.
 
-use granular_core::{Spin, Vector};
+use granular_core::{Angular, Spin, Vector};
 
 use crate::contact::{Contact, Partner};
 use crate::graph::Local;
@@ -54,7 +54,7 @@ pub(crate) struct Materials<'a> {
 
 impl Materials<'_> {
     #[inline]
-    fn pair<V>(&self, c: &Contact<V>) -> MaterialPair {
+    fn pair<V: Vector>(&self, c: &Contact<V>) -> MaterialPair {
         let (partner, wall) = match c.partner {
             Partner::Particle(j) => (self.particles[j], false),
             Partner::Wall { wall, .. } => (self.walls[wall], true),
@@ -108,6 +108,11 @@ pub(crate) fn prepare<V: Vector, S: Spin, L: ContactLaw<S>>(
         c.cone = law.cone(pair);
         let e = law.restitution(pair, (-u_k).max(0.0));
         c.bias = shift.bias(c.active, c.gap, u_k, e);
+        if L::ROLLING {
+            let mu_r = law.rolling(pair);
+            c.rolling_arm = mu_r * crate::solver::reduced_radius(c);
+            c.moment = V::Angular::ZERO;
+        }
         if L::COHESIVE {
             // A cohesive contact holds its gap, U_{k+1} + ((1 − θ)U_k + g_k/h)/θ ≥ 0, with
             // any tension up to the threshold, whether or not its free motion closes it.

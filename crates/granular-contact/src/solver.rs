@@ -66,6 +66,77 @@ impl<V: Vector, S: Spin> Bodies<'_, V, S> {
         sum
     }
 
+    /// The rolling velocity of i on its partner: the part of ω_i − ω_j perpendicular to n
+    /// (all of it in 2D; the twist about n is not resisted).
+    #[inline]
+    pub fn rolling_velocity(&self, c: &Contact<V>) -> V::Angular {
+        let mut w = S::omega::<V>(self.omega[c.i]);
+        if let Partner::Particle(j) = c.partner {
+            w -= S::omega::<V>(self.omega[j]);
+        }
+        c.normal.cross(V::spin_velocity(w, c.normal))
+    }
+
+    /// How a moment impulse M on i (−M on the partner) changes the rolling velocity:
+    /// Δω_r = (1/I_i + 1/I_j) M.
+    #[inline]
+    fn rolling_compliance(&self, c: &Contact<V>) -> f64 {
+        let mut k = S::inv_inertia(self.inv_inertia[c.i]);
+        if let Partner::Particle(j) = c.partner {
+            k += S::inv_inertia(self.inv_inertia[j]);
+        }
+        k
+    }
+
+    /// Solves contact `c`'s rolling law for its current normal impulse (shifted by any
+    /// cohesive hold) `normal`: the moment that stops the rolling if it lies within
+    /// |M| ≤ μ_r a* r_n, else the bound against the rolling. Applies the change and returns
+    /// the new moment.
+    #[inline]
+    pub fn roll(&mut self, c: &Contact<V>, normal: f64) -> V::Angular {
+        let k = self.rolling_compliance(c);
+        if k <= 0.0 {
+            return c.moment;
+        }
+        let free = self.rolling_velocity(c) - c.moment * k;
+        let stop = free * (-1.0 / k);
+        let bound = c.rolling_arm * normal.max(0.0);
+        let length = stop.length();
+        let new = if length <= bound {
+            stop
+        } else {
+            stop * (bound / length)
+        };
+        let dm = new - c.moment;
+        let i = c.i;
+        let wi = S::omega::<V>(self.omega[i]) + dm * S::inv_inertia(self.inv_inertia[i]);
+        self.omega[i] = S::store_omega::<V>(wi);
+        if let Partner::Particle(j) = c.partner {
+            let wj = S::omega::<V>(self.omega[j]) - dm * S::inv_inertia(self.inv_inertia[j]);
+            self.omega[j] = S::store_omega::<V>(wj);
+        }
+        new
+    }
+
+    /// The natural-map error of contact `c`'s rolling law, |M − Π(M − ω_r/k)|, over the
+    /// reduced radius (an impulse, as the other errors).
+    #[inline]
+    pub fn rolling_error(&self, c: &Contact<V>, normal: f64) -> f64 {
+        let k = self.rolling_compliance(c);
+        if k <= 0.0 || c.rolling_arm <= 0.0 {
+            return 0.0;
+        }
+        let x = c.moment - self.rolling_velocity(c) * (1.0 / k);
+        let bound = c.rolling_arm * normal.max(0.0);
+        let length = x.length();
+        let projected = if length <= bound {
+            x
+        } else {
+            x * (bound / length)
+        };
+        (c.moment - projected).length() / reduced_radius(c)
+    }
+
     /// The contact velocity in the contact frame, its normal part shifted by the bias of the
     /// impact law.
     #[inline]
@@ -137,6 +208,13 @@ pub(crate) fn sweep<V: Vector, S: Spin, L: ContactLaw<S>>(
         }
         let dr = new - old;
         bodies.apply::<L>(c, dr);
+        if L::ROLLING && c.rolling_arm > 0.0 {
+            let moment = bodies.roll(c, shifted::<V, S, L>(c, new).normal);
+            let a = reduced_radius(c);
+            change += (moment - c.moment).length_squared() / (a * a);
+            impulse += moment.length_squared() / (a * a);
+            contacts[k].moment = moment;
+        }
         contacts[k].impulse = new;
         change += dr.length_squared();
         impulse += shifted::<V, S, L>(&contacts[k], new).length_squared();
@@ -146,6 +224,16 @@ pub(crate) fn sweep<V: Vector, S: Spin, L: ContactLaw<S>>(
 
 /// Multiple of the machine epsilon below which a contact's error is roundoff.
 pub(crate) const ROUNDOFF: f64 = 16.0 * f64::EPSILON;
+
+/// The reduced radius a* = a_i a_j/(a_i + a_j) of a pair, a_i against a wall.
+#[inline]
+pub(crate) fn reduced_radius<V: Vector>(c: &Contact<V>) -> f64 {
+    if c.arm_j > 0.0 {
+        c.arm_i * c.arm_j / (c.arm_i + c.arm_j)
+    } else {
+        c.arm_i
+    }
+}
 
 /// The exact solution of contact `c`'s local problem u = W r + q; a cohesive contact's is
 /// solved for the shifted impulse r + hold n, which lies in the cone.
@@ -212,6 +300,12 @@ pub(crate) fn residual<V: Vector, S: Spin, L: ContactLaw<S>>(
             e
         };
         error += e * e;
+        if L::ROLLING {
+            let e = bodies.rolling_error(c, r.normal);
+            error += e * e;
+            let a = reduced_radius(c);
+            impulse += c.moment.length_squared() / (a * a);
+        }
         impulse += r.length_squared();
         free += needed_squared(c);
     }

@@ -15,6 +15,7 @@ mod newtons_cradle;
 mod periodic_collision;
 mod reference;
 mod resting_column;
+mod rolling_resistance;
 mod settling_pile;
 mod single_impact;
 mod solvers;
