@@ -14,11 +14,13 @@
 //!   (spinning bodies only), both with a Newton impact law whose restitution is any
 //!   [`NormalRestitution`](granular_collision::NormalRestitution) of granular-collision, or
 //!   [`PairwiseFrictional`]: restitution and friction per material pair from the scene's
-//!   materials.
+//!   materials. Any law can be made [`Cohesive`] (a constant tensile threshold per contact)
+//!   and a frictional one given [`Rolling`] resistance (a rolling-friction cone).
 //! - The engine [`ContactDynamics`], an [`Engine`](granular_scene::Engine) in 2D and 3D,
 //!   with its [`Settings`] and a choice of [`Solver`] (nonlinear Gauss–Seidel, or damped
 //!   projected Jacobi); every step returns a [`StepReport`] (iterations, residual,
-//!   penetration, cone violation, open/sticking/sliding counts).
+//!   penetration, cone violation, open/sticking/sliding counts), and
+//!   [`ContactDynamics::wall_forces`] the force each wall took.
 //! - A step that fails leaves the engine exactly as before the call; a solve that stops at
 //!   the iteration cap is an error unless [`Settings::accept_unconverged`] asks to accept
 //!   it, and then it is counted ([`Totals`]).
