@@ -8,7 +8,8 @@
 //!     cantor|dust|random-dust|menger|line|square|cube [--depth K] [--ratio R]
 //! ```
 //!
-//! The CSV has columns x,y[,z]; a header line is allowed and further columns are ignored.
+//! The set is read by `granular::fractal::read`: a `.xyz` file as (extended) XYZ, anything
+//! else as CSV with columns x,y[,z]; a header line is allowed and further columns are ignored.
 //! A file with a `parent` column whose entries all precede their own row (the DLA example's
 //! cluster.csv) is in growth order, as is any file passed with `--ordered`. The demos are in
 //! their construction order, a hierarchical growth whose radius of gyration is read at
@@ -22,14 +23,47 @@
 
 use std::path::Path;
 
-use granular::core::{PointCloud, PointSet, Vector};
+use clap::Parser;
+use granular::core::{PointSet, Vector};
+use granular::fractal::read::read_points_file;
 use granular::fractal::test_fractals as tf;
 use granular::fractal::{
     BoxCounting, Correlation, Estimate, Estimator, FractalError, Gyration, Mass, Sandbox,
 };
 use granular::prelude::{DVec2, DVec3};
 use granular_examples::svg::{Plot, Series, Style};
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli};
+
+/// Fractal dimension of a point set by box counting, sandbox, correlation function and
+/// radius of gyration.
+#[derive(Debug, Parser)]
+#[command(name = "fractal_dimension")]
+struct Cli {
+    /// Point set to measure: CSV (x,y[,z], header allowed) or XYZ
+    #[arg(long, value_name = "FILE", conflicts_with = "demo")]
+    input: Option<String>,
+    /// A built-in set: sierpinski, koch, carpet, vicsek, cantor, dust, random-dust, menger,
+    /// line, square or cube [default: sierpinski when no --input]
+    #[arg(long)]
+    demo: Option<String>,
+    /// Dimension of the --input set, 2 or 3
+    #[arg(long, default_value_t = 2)]
+    dim: usize,
+    /// Construction depth of the demo set [default: the set's own]
+    #[arg(long)]
+    depth: Option<u32>,
+    /// Particle radius A (length unit of the set): boxes overlapped by the particles count
+    #[arg(long)]
+    radius: Option<f64>,
+    /// The --input set is in growth order
+    #[arg(long)]
+    ordered: bool,
+    /// The set's similarity ratio R (a number or p/q), to fit out the log-periodic wobble
+    #[arg(long)]
+    ratio: Option<String>,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -39,27 +73,21 @@ fn main() {
 }
 
 fn run() -> Result<(), String> {
-    let args = Args::from_env()?;
-    let out = args.out_dir("fractal_dimension")?;
-    let radius: Option<f64> = match args.string("radius", "").as_str() {
-        "" => None,
-        r => Some(r.parse().map_err(|e| format!("--radius {r:?}: {e}"))?),
-    };
-    let input = args.string("input", "");
+    let cli = cli::parse::<Cli>();
+    let out = cli.output.dir("fractal_dimension")?;
+    let radius = cli.radius;
+    let input = cli.input.unwrap_or_default();
     // With neither option the example measures the Sierpinski triangle, so that it runs
     // with its defaults like every other example.
-    let demo = args.string("demo", if input.is_empty() { "sierpinski" } else { "" });
-    let dim: usize = args.get("dim", 2)?;
-    let depth: Option<u32> = match args.string("depth", "").as_str() {
-        "" => None,
-        d => Some(d.parse().map_err(|e| format!("--depth {d:?}: {e}"))?),
-    };
-    let ordered = args.flag("ordered");
-    let ratio: Option<f64> = match args.string("ratio", "").as_str() {
-        "" => None,
-        r => Some(parse_ratio(r)?),
-    };
-    args.finish()?;
+    let demo = cli.demo.unwrap_or_else(|| {
+        if input.is_empty() {
+            "sierpinski".into()
+        } else {
+            String::new()
+        }
+    });
+    let (dim, depth, ordered) = (cli.dim, cli.depth, cli.ordered);
+    let ratio: Option<f64> = cli.ratio.as_deref().map(parse_ratio).transpose()?;
     let methods = Methods::new(radius, ratio).map_err(|e| e.to_string())?;
     let mut report = Report::new();
     if !demo.is_empty() {
@@ -78,20 +106,19 @@ fn run() -> Result<(), String> {
         }
         .map(|()| report.print());
     }
-    let text = std::fs::read_to_string(&input).map_err(|e| format!("cannot read {input}: {e}"))?;
-    let table = parse_csv(&text, dim)?;
+    let table = read_points_file(Path::new(&input), dim).map_err(|e| format!("{input}: {e}"))?;
     report.line("set", &input);
-    let gyration = (ordered || table.growth_order).then(Gyration::default);
+    let gyration = (ordered || table.growth_order()).then(Gyration::default);
     match dim {
         2 => measure(
-            &table.cloud::<DVec2>(),
+            &table.cloud::<DVec2>().map_err(|e| e.to_string())?,
             &methods,
             gyration,
             &out,
             &mut report,
         )?,
         3 => measure(
-            &table.cloud::<DVec3>(),
+            &table.cloud::<DVec3>().map_err(|e| e.to_string())?,
             &methods,
             gyration,
             &out,
@@ -249,73 +276,4 @@ fn plot(e: &Estimate, x: &str, y: &str, path: &Path) -> std::io::Result<()> {
         Style::Line,
     ));
     p.write(path)
-}
-
-/// Rows of a CSV file of points.
-struct Table {
-    rows: Vec<[f64; 3]>,
-    radii: Option<Vec<f64>>,
-    growth_order: bool,
-}
-
-impl Table {
-    fn cloud<V: Vector>(&self) -> PointCloud<V> {
-        let cloud = PointCloud::new(self.rows.iter().map(|r| V::from_fn(|a| r[a])).collect());
-        match &self.radii {
-            Some(r) => cloud.clone().with_radii(r.clone()).unwrap_or(cloud),
-            None => cloud,
-        }
-    }
-}
-
-/// Columns x, y[, z] first; a header line allowed (naming `radius` and `parent` columns
-/// lets them be used); anything further ignored.
-fn parse_csv(text: &str, dim: usize) -> Result<Table, String> {
-    let mut lines = text.lines().filter(|l| !l.trim().is_empty()).peekable();
-    let mut header: Vec<String> = Vec::new();
-    if let Some(first) = lines.peek()
-        && first
-            .split(',')
-            .next()
-            .is_some_and(|c| c.trim().parse::<f64>().is_err())
-    {
-        header = first.split(',').map(|c| c.trim().to_lowercase()).collect();
-        lines.next();
-    }
-    let column = |name: &str| header.iter().position(|h| h == name);
-    let (radius_col, parent_col) = (column("radius"), column("parent"));
-    let mut rows = Vec::new();
-    let mut radii = Vec::new();
-    let mut growth_order = parent_col.is_some();
-    for (k, line) in lines.enumerate() {
-        let cells: Vec<&str> = line.split(',').map(str::trim).collect();
-        let num = |i: usize| -> Result<f64, String> {
-            cells
-                .get(i)
-                .ok_or_else(|| format!("row {}: missing column {}", k + 1, i + 1))?
-                .parse()
-                .map_err(|e| format!("row {}: {e}", k + 1))
-        };
-        let mut row = [0.0; 3];
-        for (a, slot) in row.iter_mut().enumerate().take(dim) {
-            *slot = num(a)?;
-        }
-        rows.push(row);
-        if let Some(c) = radius_col {
-            radii.push(num(c)?);
-        }
-        if let Some(c) = parent_col {
-            // The seed's parent may be empty or negative; every other must come earlier.
-            let parent = cells
-                .get(c)
-                .and_then(|p| p.parse::<f64>().ok())
-                .unwrap_or(-1.0);
-            growth_order &= parent < k as f64;
-        }
-    }
-    Ok(Table {
-        rows,
-        radii: radius_col.map(|_| radii),
-        growth_order,
-    })
 }

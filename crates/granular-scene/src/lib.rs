@@ -12,6 +12,8 @@
 //! - the [`Engine`] trait the event-driven, soft and contact-dynamics engines implement;
 //! - [`generate`]: lattice packings, random placement, Maxwell–Boltzmann velocities;
 //! - [`observables`]: energies, momenta, temperature, packing fraction, coordination;
+//!   [`observables_rdf`]: the radial distribution function and its contact value;
+//!   [`observables_stress`]: the kinetic pressure tensor and the mean squared displacement;
 //! - [`io`]: CSV and legacy VTK output, LAMMPS data files.
 //!
 //! ```
@@ -44,6 +46,8 @@ pub mod generate;
 pub mod io;
 pub mod material;
 pub mod observables;
+pub mod observables_rdf;
+pub mod observables_stress;
 pub mod pair_table;
 pub mod particles;
 pub mod scene;
@@ -57,3 +61,9 @@ pub use pair_table::{PairTable, UnknownPair};
 pub use particles::{Mass, MaterialId, ParticleInit, Particles, ball_volume};
 pub use scene::{Scene, SceneBuilder};
 pub use wall::{ParryVector, SceneWall, Wall, WallContact};
+
+/// parry's 2D geometry, re-exported: [`wall::ParryWall`] takes its shapes and poses, so a
+/// program needs no parry dependency of its own (nor a version that must match).
+pub use parry2d_f64;
+/// parry's 3D geometry, re-exported for the same reason as [`parry2d_f64`].
+pub use parry3d_f64;

@@ -6,13 +6,15 @@ use granular_scene::{BackwardsInTime, Boundaries, Engine, Scene};
 
 use crate::contacts::{self, Contact};
 use crate::error::SoftError;
+use crate::finite::StateColumns;
 use crate::integrator::{Integrator, State, VelocityVerlet};
 use crate::law::{ContactForce, PairProperties};
 use crate::neighbour::VerletList;
 use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
 use crate::reorder;
-use crate::timestep;
 use crate::walls::{Surface, WallLists, surfaces};
+
+mod step_check;
 
 /// Default largest overlap, as a fraction of the smaller radius, before a run stops with
 /// [`SoftError::OverlapTooLarge`].
@@ -120,8 +122,11 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         self
     }
 
-    /// The impact speed used to judge the contact time of speed-dependent (Hertz) laws
-    /// (default: twice the fastest particle plus the fastest wall, at least √(4 g a_max)).
+    /// The least impact speed at which the contact time of speed-dependent (Hertz) laws is
+    /// judged. At the build and at every list rebuild the engine takes the speeds of the
+    /// current state (the two fastest particles' speeds added for pairs; the fastest
+    /// particle's and the fastest wall's for walls), and never less than this nor than
+    /// √(4 g a_max), a fall through one diameter (default: no floor but the fall).
     #[must_use]
     pub fn impact_speed(mut self, speed: f64) -> Self {
         self.impact_speed = Some(speed);
@@ -133,9 +138,10 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     ///
     /// # Errors
     /// dt ≤ 0 or non-finite, a skin or near skin not positive, a near skin thicker than the
-    /// skin, dt > t_c/5 for the stiffest contact of the
-    /// scene, a periodic box shorter than three cut-offs, or an initial overlap beyond the
-    /// allowed fraction.
+    /// skin, a step too large for the contacts of the initial state (see
+    /// [`SoftError::TimeStepTooLarge`]; the same check runs at every list rebuild), a
+    /// periodic box shorter than three cut-offs, or an initial overlap beyond the allowed
+    /// fraction.
     pub fn build(self) -> Result<SoftEngine<V, S, L, I>, SoftError> {
         let dt = params::positive("time step dt", self.dt)?;
         let p = self.scene.particles();
@@ -162,20 +168,24 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             .into());
         }
         let wall_law = self.wall_law.unwrap_or_else(|| self.law.clone());
-        let speed = match self.impact_speed {
-            Some(v) => params::positive("impact speed", v)?,
-            None => timestep::default_impact_speed(&self.scene),
+        // The floor of the approach speeds the step check assumes: the user's impact speed,
+        // and a fall through one diameter under gravity.
+        let fall = self
+            .scene
+            .gravity()
+            .map_or(0.0, |g| (4.0 * g.length() * max_r).sqrt());
+        let impact_floor = match self.impact_speed {
+            Some(v) => params::positive("impact speed", v)?.max(fall),
+            None => fall,
         };
-        if let Some(tc) = timestep::shortest_contact_time(&self.scene, &self.law, &wall_law, speed)
-            && dt > tc / 5.0
-        {
-            return Err(SoftError::TimeStepTooLarge {
-                dt,
-                contact_time: tc,
-                limit: tc / 5.0,
-            });
-        }
+        let wall_speed = self
+            .scene
+            .walls()
+            .iter()
+            .map(|w| granular_scene::Wall::motion(w).max_speed())
+            .fold(0.0, f64::max);
         let n = p.len();
+        crate::error::fits_u32(n, "particles")?;
         let zero_w = S::store_omega::<V>(V::Angular::default());
         let uniform = uniform(p.radii(), p.inv_masses());
         let mut engine = SoftEngine {
@@ -211,6 +221,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             user_torque: Vec::new(),
             batch: Vec::new(),
             uniform,
+            impact_floor,
+            wall_speed,
         };
         engine.rebuild(0.0)?;
         // The initial evaluation advances no history (dt = 0).
@@ -276,6 +288,10 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     batch: Vec<Touch<V>>,
     // The radius and inverse mass of every particle when they are all alike (bitwise).
     uniform: Option<(f64, f64)>,
+    // The least approach speed the step check assumes (the user's impact speed, a fall
+    // through one diameter), and the fastest wall.
+    impact_floor: f64,
+    wall_speed: f64,
 }
 
 /// What a step must rebuild before its forces.
@@ -523,8 +539,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             self.list.skin(),
             t,
             renumbered,
-        );
-        Ok(())
+        )?;
+        self.check_step(t)
     }
 
     /// Renumbers the particles in the cell order of the coming build; returns the
@@ -585,7 +601,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     /// of length `pending` if its correction was deferred. On success the correction of this
     /// step is left to the caller (the next step, or [`finish`](Self::finish)).
     fn step(&mut self, dt: f64, pending: Option<f64>) -> Result<(), SoftError> {
-        let t = self.time + dt;
+        // The time of the state the forces are evaluated at: walls, images and the checks
+        // are placed there.
+        let t = self.time + I::EVALUATION_TIME * dt;
         {
             let (integrator, mut state) = self.parts();
             match pending {
@@ -606,7 +624,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
         core::mem::swap(&mut self.force, &mut self.prev_force);
         core::mem::swap(&mut self.torque, &mut self.prev_torque);
-        let result = self.compute_forces(t, dt);
+        let result = self
+            .compute_forces(t, dt)
+            .and_then(|()| self.check_finite(t));
         self.since_anchor += 1;
         self.time = self.anchor + self.since_anchor as f64 * self.dt;
         self.steps += 1;
@@ -788,60 +808,88 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     }
 
     /// Takes steps until `t`; the last one is shortened to land on `t` exactly.
+    ///
+    /// A step that fails (an overlap too deep, a non-finite value, a step too large for the
+    /// contacts found at a list rebuild) is not kept: the engine returns to the state at the
+    /// start of the call (one copy of it is kept per call) and takes again the steps that
+    /// succeeded, which gives bitwise the state a call up to the last good step would have
+    /// left. A retry then fails in the same way.
     fn run_to(&mut self, t: f64) -> Result<SoftStats, SoftError> {
         BackwardsInTime::check(self.time, t)?;
         let before = (self.steps, self.list.builds());
+        let start = self.clone();
+        if let Err((error, good)) = self.take_steps(t, u64::MAX) {
+            *self = start;
+            // The replay repeats steps that succeeded: it cannot fail.
+            let replay = self.take_steps(t, good);
+            debug_assert!(replay.is_ok(), "the replay of good steps failed");
+            self.sync();
+            return Err(error);
+        }
+        self.sync();
+        Ok(SoftStats {
+            steps: self.steps - before.0,
+            rebuilds: self.list.builds() - before.1,
+            ..self.last
+        })
+    }
+
+    /// Up to `limit` steps towards `t` (all of them, landing on `t`, unless the limit stops
+    /// them first). On failure returns the error and the number of steps that succeeded.
+    fn take_steps(&mut self, t: f64, limit: u64) -> Result<(), (SoftError, u64)> {
         let dt = self.dt;
-        let mut result = Ok(());
+        let mut taken = 0;
         // The correction of a step is deferred to the next step's prediction, which the
         // integrator may fuse with it; `pending` holds the length of the step to correct.
-        // A failed step is not corrected (as before: its forces are not trusted).
         let mut pending = None;
         // Whole steps, then one shorter step onto `t`; a remainder below 10⁻⁶ dt is dropped.
         while t - self.time > 1e-6 * dt {
+            if taken == limit {
+                self.finish(&mut pending);
+                return Ok(());
+            }
             let h = (t - self.time).min(dt);
             let short = h < dt * (1.0 - 1e-6);
             if short {
                 self.finish(&mut pending);
                 self.integrator.rescale(dt, h);
             }
-            result = self.step(h, pending.take());
-            if result.is_ok() {
-                pending = Some(h);
-            }
+            self.step(h, pending.take()).map_err(|e| (e, taken))?;
+            taken += 1;
+            pending = Some(h);
             if short {
                 self.finish(&mut pending);
                 self.integrator.rescale(h, dt);
                 self.set_time(t);
             }
-            if result.is_err() {
-                break;
-            }
         }
         self.finish(&mut pending);
-        if result.is_ok() && self.time < t {
+        // The last correction moved the state after the step's own check.
+        self.check_finite(self.time)
+            .map_err(|e| (e, taken.saturating_sub(1)))?;
+        if self.time < t {
             self.set_time(t);
         }
-        self.sync();
-        result?;
-        // The overlap check stops runs before they blow up; with it disabled, a run can still
-        // diverge, and that must surface as an error, not as NaN in the scene.
-        if let Some(index) = self
-            .x
-            .iter()
-            .zip(&self.v)
-            .position(|(x, v)| !(x.is_finite() && v.is_finite()))
-        {
-            return Err(SoftError::NonFinite {
-                index: self.user_index(index),
-                time: self.time,
-            });
+        Ok(())
+    }
+
+    /// An error naming the first particle with a non-finite entry in any state column.
+    fn check_finite(&self, t: f64) -> Result<(), SoftError> {
+        let columns = StateColumns::<V, S> {
+            x: &self.x,
+            v: &self.v,
+            w: &self.w,
+            force: &self.force,
+            torque: &self.torque,
+        };
+        match columns.first_non_finite() {
+            None => Ok(()),
+            Some((k, quantity)) => Err(SoftError::NonFinite {
+                index: self.user_index(k),
+                quantity,
+                time: t,
+            }),
         }
-        Ok(SoftStats {
-            steps: self.steps - before.0,
-            rebuilds: self.list.builds() - before.1,
-            ..self.last
-        })
     }
 }
 

@@ -23,22 +23,26 @@
 //! is an event, so neighbours are always in adjacent cells and an event costs O(1)
 //! predictions; periodic boundaries wrap at the cell step.
 
+mod laws;
 mod predict;
 mod process;
 mod renumber;
+mod shear;
 
 use std::time::Instant;
 
 use granular_collision::{Body, CollisionLaw};
 use granular_core::Spin;
 use granular_scene::wall::{Flight, Impact, Motion, WallKind};
-use granular_scene::{BackwardsInTime, Engine, ParryVector, Scene, SceneWall, Wall};
+use granular_scene::{BackwardsInTime, Engine, PairTable, ParryVector, Scene, SceneWall, Wall};
 
 use crate::calendar::{EventCalendar, TournamentTree};
 use crate::cells::{CellList, Near, Place};
 use crate::collapse::{CollapseDetector, CollapsePolicy, Track};
 use crate::error::EventsError;
 use crate::stats::Stats;
+use laws::Laws;
+use shear::Shear;
 
 pub(crate) use predict::{Images, Quadratic, State, bound_above, exit_time};
 
@@ -321,8 +325,8 @@ pub enum EventKind {
 #[derive(Debug, Clone)]
 pub struct EngineBuilder<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     scene: Scene<V, S>,
-    law: L,
-    wall_law: L,
+    laws: PairTable<L>,
+    wall_laws: PairTable<L>,
     detector: CollapseDetector,
     policy: CollapsePolicy,
     tc: Option<f64>,
@@ -334,13 +338,16 @@ pub struct EngineBuilder<V: ParryVector, S: Spin, L, Q = TournamentTree> {
 }
 
 impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>> EventDriven<V, S, L> {
-    /// A builder for `scene` with `law` for particle–particle and particle–wall collisions.
+    /// A builder for `scene` with `law` for every particle–particle and particle–wall
+    /// collision, whatever the materials ([`PairTable::uniform`]); see
+    /// [`EngineBuilder::laws`] for a law per material pair.
     #[must_use]
     pub fn builder(scene: Scene<V, S>, law: L) -> EngineBuilder<V, S, L> {
+        let materials = scene.materials().len();
         EngineBuilder {
             scene,
-            law,
-            wall_law: law,
+            laws: PairTable::uniform(law, materials),
+            wall_laws: PairTable::uniform(law, materials),
             detector: CollapseDetector::default(),
             policy: CollapsePolicy::Fail,
             tc: None,
@@ -354,10 +361,51 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>> EventDriven<V, S, L> {
 }
 
 impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBuilder<V, S, L, Q> {
-    /// A different law for particle–wall collisions (the wall is an immovable body).
+    /// A different law for every particle–wall collision (the wall is an immovable body).
     #[must_use]
     pub fn wall_law(mut self, law: L) -> Self {
-        self.wall_law = law;
+        self.wall_laws = PairTable::uniform(law, self.scene.materials().len());
+        self
+    }
+
+    /// The particle–particle law per pair of the scene's materials: a collision of
+    /// particles of materials a and b uses `laws.get(a, b)` (build the table with
+    /// [`PairTable::particle_pairs`] from [`Scene::materials`]).
+    ///
+    /// ```
+    /// use granular_events::EventDriven;
+    /// use granular_collision::PerfectSlip;
+    /// use granular_core::Restitution;
+    /// use granular_scene::{Material, PairTable, ParticleInit, Scene};
+    /// use glam::DVec2;
+    ///
+    /// // Two species, e = 0.9 and 0.5; unlike pairs get √(0.9·0.5).
+    /// let scene = Scene::<DVec2>::builder()
+    ///     .material(Material::new(1.0, 1.0, 0.25, 0.9)?)
+    ///     .material(Material::new(1.0, 1.0, 0.25, 0.5)?)
+    ///     .particle(ParticleInit::new(DVec2::new(0.0, 0.0), 0.5))
+    ///     .particle(ParticleInit::new(DVec2::new(2.0, 0.0), 0.5).material(1))
+    ///     .build()?;
+    /// let laws = PairTable::particle_pairs(scene.materials(), |a, b| {
+    ///     Restitution::new(a.pair(b).restitution).map(PerfectSlip::new)
+    /// })?;
+    /// let engine = EventDriven::builder(scene, PerfectSlip::new(Restitution::ELASTIC))
+    ///     .laws(laws)
+    ///     .build()?;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn laws(mut self, laws: PairTable<L>) -> Self {
+        self.laws = laws;
+        self
+    }
+
+    /// The particle–wall law per (particle material, wall material), from
+    /// [`PairTable::wall_pairs`]: a particle of material p hitting a wall of material w
+    /// uses `laws.get(p, w)`.
+    #[must_use]
+    pub fn wall_laws(mut self, laws: PairTable<L>) -> Self {
+        self.wall_laws = laws;
         self
     }
 
@@ -427,8 +475,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
     pub fn calendar<Q2: EventCalendar>(self) -> EngineBuilder<V, S, L, Q2> {
         EngineBuilder {
             scene: self.scene,
-            law: self.law,
-            wall_law: self.wall_law,
+            laws: self.laws,
+            wall_laws: self.wall_laws,
             detector: self.detector,
             policy: self.policy,
             tc: self.tc,
@@ -466,11 +514,6 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
                 self.renumber_every,
             )?
         };
-        if scene.boundaries().lees_edwards.is_some() {
-            return Err(EventsError::Unsupported(
-                "Lees–Edwards boundaries are not simulated by the event-driven engine".into(),
-            ));
-        }
         let p = scene.particles();
         let n = p.len();
         if n >= u32::MAX as usize {
@@ -508,6 +551,10 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             }
         }
         let mut cells = CellList::new(lo, hi, d_max.max(1e-300), periodic, 8 * n + 4096);
+        let shear = bounds
+            .lees_edwards
+            .map(|le| sheared(le, &scene, &cells, lo, hi, periodic))
+            .transpose()?;
         let places = cells.fill(p.positions());
         let images = Images::new(periodic, length);
         check_start(&scene, &cells, &places, &images)?;
@@ -568,8 +615,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         // Without dissipation there is no inelastic collapse: the detector's per-particle
         // history (a cache line read and written for both partners of every collision) is
         // not kept. The wall law only matters when there are walls.
-        let conserves_energy = CollisionLaw::<V, S>::conserves_energy(&self.law)
-            && (scene.walls().is_empty() || CollisionLaw::<V, S>::conserves_energy(&self.wall_law));
+        let laws = Laws::new(&scene, &order, self.laws, self.wall_laws)?;
+        let conserves_energy = laws.conserve_energy::<V, S>(!scene.walls().is_empty());
         let mut engine = EventDriven {
             uniform_body,
             uniform_radius: same(&radius).map(|a| 2.0 * a),
@@ -583,15 +630,20 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             rank,
             walls: scene.walls().to_vec(),
             scene,
-            law: self.law,
-            wall_law: self.wall_law,
+            laws,
             time: 0.0,
             state,
             collisions_high: vec![0; n],
             agenda,
+            unwrap: if images.any {
+                vec![V::ZERO; n]
+            } else {
+                Vec::new()
+            },
             queue: Q::with_particles(n),
             cells,
             images,
+            shear,
             gravity,
             has_gravity: gravity.length_squared() > 0.0,
             lookahead,
@@ -624,6 +676,34 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
         }
         Ok(engine)
     }
+}
+
+/// The sliding boundary of a scene, if the engine can simulate it: no gravity and no walls
+/// (uniform shear flow needs neither), and at least four cells along every periodic axis
+/// (the images of a pair within the box are then the nearest ones).
+fn sheared<V: ParryVector, S: Spin>(
+    le: granular_scene::LeesEdwards,
+    scene: &Scene<V, S>,
+    cells: &CellList<V>,
+    lo: V,
+    hi: V,
+    periodic: [bool; 3],
+) -> Result<Shear, EventsError> {
+    if scene.gravity().is_some() || !scene.walls().is_empty() {
+        return Err(EventsError::Unsupported(
+            "Lees–Edwards boundaries with gravity or walls (uniform shear flow has neither)".into(),
+        ));
+    }
+    for a in (0..V::DIM).filter(|&a| periodic[a]) {
+        if cells.dims[a] < 4 {
+            return Err(EventsError::Unsupported(format!(
+                "Lees–Edwards boundaries need at least four cells of a diameter along periodic \
+                 axis {a} (the box holds {})",
+                cells.dims[a]
+            )));
+        }
+    }
+    Ok(Shear::new(le, lo, hi, periodic))
 }
 
 /// The grid region of a scene without a domain: the particles' bounding box and any box
@@ -726,8 +806,8 @@ fn check_start<V: ParryVector, S: Spin>(
 #[derive(Debug, Clone)]
 pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     scene: Scene<V, S>,
-    law: L,
-    wall_law: L,
+    /// The law of each particle–particle and particle–wall collision.
+    laws: Laws<L>,
     time: f64,
     state: Vec<State<V>>,
     radius: Vec<f64>,
@@ -747,9 +827,14 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     /// collision touches no line for its count beyond the state it writes anyway.
     collisions_high: Vec<u32>,
     agenda: Vec<Agenda>,
+    /// What each particle's position lost to periodic wraps (position + this is its
+    /// continuous trajectory); empty without periodic axes.
+    unwrap: Vec<V>,
     queue: Q,
     cells: CellList<V>,
     images: Images<V>,
+    /// The sliding boundary, if any (the slow path of [`shear`]).
+    shear: Option<Shear>,
     gravity: V,
     has_gravity: bool,
     lookahead: f64,
@@ -804,6 +889,20 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
                 .sum();
         }
         self.kinetic
+    }
+
+    /// The particles' positions now along their continuous trajectories, in the scene's
+    /// numbering: the scene's positions are folded back into the periodic box, these are
+    /// not (each periodic wrap is counted), as the mean squared displacement needs
+    /// ([`mean_squared_displacement`](granular_scene::observables_stress::mean_squared_displacement)).
+    #[must_use]
+    pub fn unwrapped_positions(&self) -> Vec<V> {
+        let mut out = vec![V::ZERO; self.state.len()];
+        for k in 0..self.state.len() {
+            let (p, _) = self.state[k].at(self.time, self.accel(k), self.has_gravity);
+            out[self.user(k)] = p + self.unwrap.get(k).copied().unwrap_or(V::ZERO);
+        }
+        out
     }
 
     /// Whether particle `i` is in resting contact with a floor.
@@ -929,6 +1028,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// after a step along `layer = (axis, dir)` — only against the newly adjacent layer,
     /// keeping the still valid earlier predictions.
     fn predict_events(&mut self, i: usize, layer: Option<(usize, i32)>) {
+        if self.in_sliding_row(i) {
+            // Next to the sliding boundary (no walls, no gravity in sheared scenes): the
+            // sheared scan. Elsewhere the stencil never crosses it, and the plain one holds.
+            let start = layer.map_or(Best::NONE, |_| self.agenda[i].best());
+            let best = self.scan_sheared(i, start);
+            self.set_best(i, best);
+            return;
+        }
         let layer = layer.filter(|&(axis, _)| self.cells.layers_distinct(axis));
         let mut best = match layer {
             Some(_) => self.agenda[i].best(),
@@ -1142,8 +1249,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             let (x, v) = (&mut pos[i as usize], &mut vel[i as usize]);
             *x = s.pos;
             *v = s.vel;
-            let mut dummy = s.vel;
-            bounds.wrap(x, &mut dummy, t);
+            // Through a sliding boundary the velocity changes with the position.
+            bounds.wrap(x, v, t);
         }
         if S::ROTATES {
             let omegas = p.omegas_mut();
@@ -1170,6 +1277,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             if shift != 0.0 {
                 let s = &mut self.state[i];
                 s.pos.set(axis, s.pos.get(axis) + shift);
+                let u = &mut self.unwrap[i];
+                u.set(axis, u.get(axis) - shift);
+            }
+            if shift != 0.0 && self.shear.is_some_and(|sh| sh.gradient == axis) {
+                self.slide(i, shift);
+                self.predict(i);
+                return Ok(EventKind::CellCrossing { particle: i });
             }
             self.predict_crossing(i);
             self.predict_events(i, Some((axis, dir)));
@@ -1248,7 +1362,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.kinetic_step(t);
         self.time = t;
         let kind = self.process(i);
-        self.totals.absorb(&self.run);
+        self.totals.absorb_counts(&self.run);
         Ok(Some(Event {
             time: t,
             kind: self.in_user_numbering(kind?),
@@ -1284,6 +1398,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
             end: self.time,
             ..Stats::default()
         };
+        // Collisions add their virial tensor to the totals; the interval's is the change.
+        let tensor_before = self.totals.virial_tensor;
         let result = self.run_until(t);
         if result.is_ok() {
             self.kinetic_step(t);
@@ -1292,7 +1408,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
         self.synchronise();
         self.run.end = self.time;
         self.run.wall_seconds = clock.elapsed().as_secs_f64();
-        self.totals.absorb(&self.run);
+        self.totals.absorb_counts(&self.run);
+        let rows = self.totals.virial_tensor.iter().zip(&tensor_before);
+        for (out, (now, before)) in self.run.virial_tensor.iter_mut().zip(rows) {
+            for (x, (a, b)) in out.iter_mut().zip(now.iter().zip(before)) {
+                *x = a - b;
+            }
+        }
         result.map(|()| self.run)
     }
 }
