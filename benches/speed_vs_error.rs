@@ -21,7 +21,7 @@ use std::path::{Path, PathBuf};
 use granular::contact::Settings;
 use granular::core::{PointSet, Spinless, Spinning};
 use granular::fractal::test_fractals as tf;
-use granular::fractal::{BoxCounting, Correlation, Estimator, OffsetCount, PairSampling, Sandbox};
+use granular::fractal::{BoxCounting, Estimator, OffsetCount, Sandbox};
 use granular::prelude::{DVec2, DVec3};
 use granular::scene::Engine;
 use granular::soft::law::{LinearSpringDashpot, LinearVariant};
@@ -561,19 +561,6 @@ fn fractal(out: &mut Output) -> Result<(), String> {
             &s,
             "sandbox",
             &format!("{centres} centres"),
-        )?;
-    }
-    for count in [30, 100, 300, 1000, 3000] {
-        let c = Correlation::default()
-            .sampling(PairSampling::Sampled { count, seed: 1 })
-            .map_err(e)?;
-        sampled_row(
-            out,
-            &set,
-            exact,
-            &c,
-            "correlation",
-            &format!("{count} references"),
         )?;
     }
     out.markdown.push_str(

@@ -12,7 +12,7 @@ use criterion::{Criterion, Throughput, criterion_group, criterion_main};
 use granular::core::PointSet;
 use granular::fractal::test_fractals as tf;
 use granular::fractal::{
-    BoxCounting, Correlation, Cutoff, Estimator, OffsetCount, PairSampling, Sandbox, Scales,
+    BoxCounting, Correlation, Cutoff, Estimator, OffsetCount, Sandbox, Scales,
 };
 use granular::prelude::DVec2;
 
@@ -53,17 +53,14 @@ fn bench_estimators(c: &mut Criterion) {
     group.bench_function("sandbox_1000_centres/triangle_531k", |b| {
         b.iter(|| black_box(sandbox.estimate(&triangle).expect("measurable")));
     });
-    let sampled = Correlation::default();
-    group.bench_function("correlation_1000_references/triangle_531k", |b| {
-        b.iter(|| black_box(sampled.estimate(&triangle).expect("measurable")));
+    let pairs = Correlation::default();
+    group.bench_function("correlation_all_pairs/triangle_531k", |b| {
+        b.iter(|| black_box(pairs.estimate(&triangle).expect("measurable")));
     });
     let small = tf::sierpinski_triangle(9).expect("valid depth");
-    let exact = Correlation::default()
-        .sampling(PairSampling::Exact)
-        .expect("valid")
-        .scales(
-            Scales::new(Cutoff::ParticleSizes(4.0), Cutoff::SetFraction(0.125), 16).expect("valid"),
-        );
+    let exact = Correlation::default().scales(
+        Scales::new(Cutoff::ParticleSizes(4.0), Cutoff::SetFraction(0.125), 16).expect("valid"),
+    );
     group.throughput(Throughput::Elements(small.len() as u64));
     group.bench_function("correlation_exact_r_max_L8/triangle_19683", |b| {
         b.iter(|| black_box(exact.estimate(&small).expect("measurable")));
@@ -116,18 +113,6 @@ fn speed_against_error() {
             .sampling_error()
             .unwrap_or(0.0);
         println!("| sandbox | {centres} centres | {e:+.4} (sampling ±{se:.4}) | {t:.0} |");
-    }
-    for count in [30, 100, 300, 1000, 3000] {
-        let c = Correlation::default()
-            .sampling(PairSampling::Sampled { count, seed: 1 })
-            .expect("valid");
-        let (e, t) = timed(|| c.estimate(&set).expect("measurable").dimension(), exact);
-        let se = c
-            .estimate(&set)
-            .expect("measurable")
-            .sampling_error()
-            .unwrap_or(0.0);
-        println!("| correlation | {count} references | {e:+.4} (sampling ±{se:.4}) | {t:.0} |");
     }
     let carpet = tf::sierpinski_carpet(6).expect("valid depth");
     let exact = carpet.dimension();

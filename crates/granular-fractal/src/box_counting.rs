@@ -221,7 +221,7 @@ const DIVISOR_SLACK: f64 = 1e-9;
 
 /// Box sides L/m for integers m with L/m in [lower, upper] (to [`DIVISOR_SLACK`]), nearest
 /// to a geometric series of `count` sizes; smallest first, no duplicates.
-fn divisor_sizes(size: f64, lower: f64, upper: f64, count: usize) -> Vec<f64> {
+pub(crate) fn divisor_sizes(size: f64, lower: f64, upper: f64, count: usize) -> Vec<f64> {
     let m_min = (size / upper * (1.0 - DIVISOR_SLACK)).ceil();
     let m_max = (size / lower * (1.0 + DIVISOR_SLACK)).floor();
     if m_min > m_max {
@@ -247,7 +247,7 @@ fn divisor_sizes(size: f64, lower: f64, upper: f64, count: usize) -> Vec<f64> {
 ///
 /// # Errors
 /// 1/`ratio` not an integer (to 10⁻⁹).
-fn commensurate_divisor_sizes(
+pub(crate) fn commensurate_divisor_sizes(
     size: f64,
     lower: f64,
     upper: f64,
@@ -377,7 +377,7 @@ impl<V: Vector> Grid<V> {
 
 /// Offset `k` of the Roberts R_d low-discrepancy sequence, as fractions of a box side;
 /// offset 0 is the aligned grid.
-fn roberts<V: Vector>(k: usize) -> [f64; 3] {
+pub(crate) fn roberts<V: Vector>(k: usize) -> [f64; 3] {
     // 1/φ_d^(a+1), φ_d the positive root of x^(d+1) = x + 1.
     const ALPHA: [[f64; 3]; 2] = [
         [0.754_877_666_246_692_7, 0.569_840_290_998_053_3, 0.0],
@@ -392,18 +392,18 @@ fn roberts<V: Vector>(k: usize) -> [f64; 3] {
 }
 
 /// One grid: box side, shift, boxes per axis.
-struct Layout {
+pub(crate) struct Layout {
     inv: f64,
     ell: f64,
     shift: [f64; 3],
     n: [u64; 3],
-    stride: [u64; 3],
-    boxes: u64,
+    pub stride: [u64; 3],
+    pub boxes: u64,
 }
 
 impl Layout {
     /// `None` if the grid has 2^64 − 1 boxes or more.
-    fn new<V: Vector>(ell: f64, extent: V, shift: [f64; 3]) -> Option<Self> {
+    pub fn new<V: Vector>(ell: f64, extent: V, shift: [f64; 3]) -> Option<Self> {
         let mut n = [1u64; 3];
         let mut stride = [0u64; 3];
         let mut boxes = 1u64;
@@ -429,25 +429,28 @@ impl Layout {
     }
 
     #[inline]
-    fn index(&self, a: usize, x: f64) -> u64 {
+    pub fn index(&self, a: usize, x: f64) -> u64 {
         ((x * self.inv + self.shift[a]).floor().max(0.0) as u64).min(self.n[a] - 1)
+    }
+
+    /// The dense key of the box holding `p` (relative to the grid's corner).
+    #[inline]
+    pub fn key<V: Vector>(&self, p: V) -> u64 {
+        (0..V::DIM)
+            .map(|a| self.index(a, p.get(a)) * self.stride[a])
+            .sum()
     }
 }
 
-struct PointFill<'a, V> {
-    points: &'a [V],
-    layout: &'a Layout,
+pub(crate) struct PointFill<'a, V> {
+    pub points: &'a [V],
+    pub layout: &'a Layout,
 }
 
 impl<V: Vector> Fill for PointFill<'_, V> {
     fn fill<S: BoxSet>(&self, set: &mut S) {
-        let l = self.layout;
         for &p in self.points {
-            let mut key = 0;
-            for a in 0..V::DIM {
-                key += l.index(a, p.get(a)) * l.stride[a];
-            }
-            set.insert(key);
+            set.insert(self.layout.key(p));
         }
     }
 }

@@ -7,17 +7,19 @@ use core::ops::Range;
 use crate::error::FractalError;
 use crate::fit::{self, FitRange};
 
-/// The four ways of measuring a dimension.
+/// The five ways of measuring a dimension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum Method {
     /// Occupied boxes of side ℓ: N(ℓ) ~ ℓ^−D.
     BoxCounting,
     /// Mass within L of centres in the set: M(L) ~ L^D.
     Sandbox,
-    /// Pair correlation C(r) ~ r^−α with D = d − α, or its integral ~ r^D.
+    /// Density–density correlation c(r) ~ r^−α over every point, D = d − α.
     Correlation,
     /// Radius of gyration over growth order: N ~ R_g^D.
     Gyration,
+    /// Mass within r of the seed: M(r) ~ r^D.
+    MassRadius,
 }
 
 impl Method {
@@ -29,6 +31,7 @@ impl Method {
             Self::Sandbox => "sandbox",
             Self::Correlation => "correlation",
             Self::Gyration => "gyration",
+            Self::MassRadius => "mass_radius",
         }
     }
 }
@@ -109,14 +112,19 @@ impl Relation {
 /// A dimension estimate with everything behind it.
 ///
 /// `standard_error` is the regression's standard error of the slope; it measures how well a
-/// power law fits this one set, not how far the set's dimension is from the true one. The
-/// honest error bar comes from the scatter between independent sets ([`crate::Ensemble`]).
-/// Estimators that sample centres also report the `sampling_error` of that sampling.
+/// power law fits this one set. `systematic_error` is half the spread of the dimension over
+/// the family of fit ranges whose ends lie within a factor 2 of the fitted ones (each end
+/// moved down by 2, kept, or moved up by 2, clipped to the measured scales; see
+/// docs/theory.md, "Systematic error of the fit range"): how much the answer depends on where
+/// the power law is taken to hold. Estimators that sample centres also report the
+/// `sampling_error` of that sampling. [`Estimate::total_error`], the ± printed, combines all
+/// three. The scatter between independent sets ([`crate::Ensemble`]) is the check on it.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Estimate {
     method: Method,
     dimension: f64,
     standard_error: f64,
+    systematic_error: f64,
     sampling_error: Option<f64>,
     r_squared: f64,
     slope: f64,
@@ -146,16 +154,23 @@ impl Estimate {
         self.standard_error
     }
 
+    /// Half the spread of D over the family of fit ranges (ends moved by a factor 2).
+    #[must_use]
+    pub fn systematic_error(&self) -> f64 {
+        self.systematic_error
+    }
+
     /// Standard error of D from sampling the centres, where centres were sampled.
     #[must_use]
     pub fn sampling_error(&self) -> Option<f64> {
         self.sampling_error
     }
 
-    /// Fit and sampling errors combined in quadrature.
+    /// Fit, systematic and sampling errors combined in quadrature.
     #[must_use]
     pub fn total_error(&self) -> f64 {
         self.standard_error
+            .hypot(self.systematic_error)
             .hypot(self.sampling_error.unwrap_or(0.0))
     }
 
@@ -309,6 +324,9 @@ impl Curve {
                 upper: self.cutoffs.1,
             },
         )?;
+        let systematic_error = fit::range_spread(&x, fitted.clone(), |r| {
+            fit::line(range, &x[r.clone()], &y[r]).map(|l| relation.dimension(l.slope))
+        });
         let sampling_error = batch_error(range, &x, batches, fitted.clone(), relation)
             .map(|e| e * finite_population);
         let local_slopes = fit::local_slopes(range, &x, &y)
@@ -323,6 +341,7 @@ impl Curve {
             method: self.method,
             dimension: relation.dimension(line.slope),
             standard_error: line.slope_error,
+            systematic_error,
             sampling_error,
             r_squared: line.r_squared,
             slope: line.slope,

@@ -279,6 +279,54 @@ pub(crate) fn line(range: FitRange, x: &[f64], y: &[f64]) -> Option<Line> {
     }
 }
 
+/// The family of fit ranges whose spread is the systematic error: each end of `fitted`
+/// moved to the measured scale nearest a factor 2 below, at, and a factor 2 above it (nine
+/// ranges, clipped to the measured scales), keeping those that span at least a factor
+/// [`SLOPE_WINDOW`] with 3 or more points. The fitted range itself is one of them.
+pub(crate) fn range_family(x: &[f64], fitted: Range<usize>) -> Vec<Range<usize>> {
+    let nearest = |v: f64| {
+        (0..x.len())
+            .min_by(|&a, &b| (x[a] - v).abs().total_cmp(&(x[b] - v).abs()))
+            .unwrap_or(0)
+    };
+    let ln2 = core::f64::consts::LN_2;
+    let (lo, hi) = (x[fitted.start], x[fitted.end - 1]);
+    let mut family = Vec::with_capacity(9);
+    for dl in [-ln2, 0.0, ln2] {
+        for du in [-ln2, 0.0, ln2] {
+            let (a, b) = (nearest(lo + dl), nearest(hi + du) + 1);
+            let range = if dl == 0.0 && du == 0.0 {
+                fitted.clone()
+            } else {
+                a..b
+            };
+            let wide = range.end >= range.start + 3
+                && x[range.end - 1] - x[range.start] >= SLOPE_WINDOW.ln() - 1e-9;
+            if wide && !family.contains(&range) {
+                family.push(range);
+            }
+        }
+    }
+    family
+}
+
+/// Half the spread, (max − min)/2, of the dimensions `fit_dimension` gives over the
+/// [`range_family`] of `fitted`: the systematic error of the choice of range. Members that
+/// determine no slope are skipped.
+pub(crate) fn range_spread(
+    x: &[f64],
+    fitted: Range<usize>,
+    mut fit_dimension: impl FnMut(Range<usize>) -> Option<f64>,
+) -> f64 {
+    let (lo, hi) = range_family(x, fitted)
+        .into_iter()
+        .filter_map(&mut fit_dimension)
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(l, h), d| {
+            (l.min(d), h.max(d))
+        });
+    if hi >= lo { 0.5 * (hi - lo) } else { 0.0 }
+}
+
 fn auto(
     method: &'static str,
     tolerance: f64,

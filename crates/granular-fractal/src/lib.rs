@@ -7,8 +7,10 @@
 //!   frame of the set's minimal bounding box ([`GridFrame`]), so that turning or moving the
 //!   set leaves the count unchanged;
 //! - [`Sandbox`]: mean mass within L of centres in the set's core, M(L) ~ L^D;
-//! - [`Correlation`]: pair correlation C(r) ~ r^−α, D = d − α (or its integral ~ r^D);
-//! - [`Gyration`]: radius of gyration over growth order, R_g(N) ~ N^{1/D}.
+//! - [`Correlation`]: the density–density correlation c(r) ~ r^−α over every point, D = d − α;
+//! - [`Gyration`]: radius of gyration over growth order, R_g(N) ~ N^{1/D};
+//! - [`MassRadius`]: mass within r of the seed of a cluster grown from it, M(r) ~ r^D, out to
+//!   a fraction of the cluster's radius (its frozen core).
 //!
 //! Each is an [`Estimator`] over any [`PointSet`](granular_core::PointSet) in 2D or 3D and
 //! returns an [`Estimate`]: the dimension, its standard error, R², the fitted range, the
@@ -48,6 +50,8 @@ pub mod fit;
 pub mod frame;
 pub mod geometry;
 pub mod gyration;
+pub mod mass_radius;
+pub mod multifractal;
 mod occupancy;
 mod periodic;
 mod radial;
@@ -56,7 +60,7 @@ pub mod scales;
 pub mod test_fractals;
 
 pub use box_counting::{BoxCounting, Mass, OffsetCount};
-pub use correlation::{Correlation, CorrelationForm, PairSampling};
+pub use correlation::{Correlation, EdgeCorrection};
 pub use ensemble::Ensemble;
 pub use error::FractalError;
 pub use estimate::{Estimate, LocalSlope, Method, ScalePoint};
@@ -65,5 +69,7 @@ pub use fit::FitRange;
 pub use frame::GridFrame;
 pub use geometry::{ParticleSizeSource, SetGeometry};
 pub use gyration::Gyration;
+pub use mass_radius::MassRadius;
+pub use multifractal::{BoxMoments, FixedMass, Measure, Spectrum, SpectrumPoint};
 pub use sandbox::{Sandbox, SandboxAverage};
 pub use scales::{Cutoff, Scales};

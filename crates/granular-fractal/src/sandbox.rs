@@ -6,6 +6,7 @@ use crate::error::FractalError;
 use crate::estimate::{Curve, Estimate, Method, Relation, ScalePoint};
 use crate::estimator::{Estimator, common_setters, self_similar_setter};
 use crate::fit::FitRange;
+use crate::frame::GridFrame;
 use crate::radial::{self, BatchSums, Bins};
 use crate::scales::Scales;
 
@@ -21,13 +22,22 @@ pub enum SandboxAverage {
     Geometric,
 }
 
+/// The frame in which the sandbox judges a set's core, in 2D and 3D. In 2D the minimal
+/// rectangle is exact and moves with the set, so a rigid motion picks the same centres with
+/// the same reach (but for lattice points that roundoff moves across the core's edge); in 3D
+/// the minimal box of a cross lies oblique to its arms, and a core judged there reads the
+/// 3D Vicsek fractal 0.07 high, so the core is judged on the axis-aligned box.
+const CORE_FRAME: [GridFrame; 2] = [GridFrame::MinimalBox, GridFrame::Axes];
+
 /// The sandbox method.
 ///
 /// Up to `centres` centres are drawn uniformly from the points whose smallest ball stays
 /// inside the set's extent (all of them if there are fewer), and each centre is used up to
-/// its largest ball that stays inside (see [`crate::SetGeometry::inside`]): no ball reaches
-/// past the edge of the set, where the mass would fall short, and at small radii the
-/// centres sample the whole set, not only its middle. The masses, counted as the number of
+/// its largest ball that stays inside (see [`crate::SetGeometry::inside`]; the extent is the
+/// box holding the points, in 2D in the frame of their minimal rectangle, which moves with the
+/// set, in 3D along the coordinate axes): no ball reaches past the edge of the set, where
+/// the mass would fall short, and at small radii the centres sample the whole set, not only
+/// its middle. The masses, counted as the number of
 /// points within L including the centre, are averaged by [`SandboxAverage`] over the
 /// centres that reach L; radii reached by fewer than 8 centres are dropped. The scatter
 /// between 8 batches of centres gives [`Estimate::sampling_error`].
@@ -120,6 +130,9 @@ impl Estimator for Sandbox {
         let geometry = self.scales.geometry(set)?;
         let radii = self.scales.lengths(method.name(), &geometry)?;
         let positions = set.positions();
+        let framed = CORE_FRAME[V::DIM - 2].frame(positions).positions(positions);
+        let geometry = geometry.in_frame(&framed, set.radii());
+        let positions: &[_] = &framed;
         let largest = radii[radii.len() - 1];
         let bins = Bins::new(radii);
         let centres = radial::sample_centres(

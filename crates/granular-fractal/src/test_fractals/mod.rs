@@ -19,13 +19,16 @@
 //! # Ok::<(), granular_fractal::FractalError>(())
 //! ```
 
+mod measures;
 mod motion;
 mod sets;
+
+pub use measures::{TestMeasure, binomial_cascade, weighted_sierpinski};
 
 pub use motion::{RigidMotion, Rotation};
 pub use sets::{
     cantor_dust, cantor_set, filled_cube, filled_square, koch_curve, line, menger_sponge,
-    random_cantor_dust, sierpinski_carpet, sierpinski_triangle, vicsek,
+    random_cantor_dust, sierpinski_carpet, sierpinski_gasket, sierpinski_triangle, vicsek,
 };
 
 use granular_core::{PointCloud, PointSet, Vector};

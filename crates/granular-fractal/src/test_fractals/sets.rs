@@ -151,6 +151,17 @@ pub fn sierpinski_triangle(depth: u32) -> Result<TestFractal<DVec2>, FractalErro
     deterministic("Sierpinski triangle", maps, 0.5, centroid, depth)
 }
 
+/// The right-angled Sierpinski gasket: the unit square's three half-size quarters other
+/// than the upper right one, D = ln 3/ln 2 = 1.58496. Its copies sit in dyadic squares, so
+/// grids of side 2^−j hold whole copies.
+///
+/// # Errors
+/// More than [`super::MAX_POINTS`] points (3^depth).
+pub fn sierpinski_gasket(depth: u32) -> Result<TestFractal<DVec2>, FractalError> {
+    let maps = grid_maps(2, 2, |i| i != [1, 1]);
+    deterministic("Sierpinski gasket", maps, 0.5, centre(2), depth)
+}
+
 /// The Sierpinski carpet: D = ln 8/ln 3 = 1.89279.
 ///
 /// # Errors

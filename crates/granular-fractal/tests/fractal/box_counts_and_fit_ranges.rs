@@ -80,17 +80,39 @@ proptest! {
             1 => Sandbox::default().scales(scales).fit(fit).estimate(&set),
             _ => Gyration::default().scales(scales).fit(fit).estimate(&set.grown_from_centre()),
         };
-        if let Ok(e) = result {
-            let lower_cutoff = lower * set.spacing();
-            // Box sizes are divisors of the set size, taken to 10⁻⁹ of the cut-offs so that
-            // roundoff in the size does not decide whether a scale is measured.
-            let (lo, hi) = e.range();
-            let slack = 1e-9;
-            prop_assert!(lo >= lower_cutoff * (1.0 - slack), "{lo} below {lower_cutoff}");
-            prop_assert!(hi <= size * (1.0 + slack) && hi <= e.cutoffs().1 * (1.0 + slack));
-            prop_assert!(e.points().iter().all(|p| p.scale >= lower_cutoff * (1.0 - slack)));
-            prop_assert!(e.fitted_points().len() >= 3);
-        }
+        let lower_cutoff = lower * set.spacing();
+        // Cut-offs at least 16 spacings apart leave 3 or more scales over a factor 4 and the
+        // triangle's local slopes stay within 0.3 of the fit: box counting and the sandbox
+        // must then find a range. Otherwise the only admissible failures are the named
+        // ones for too few scales, centres or periods, or no range.
+        let wide = upper / lower_cutoff >= 16.0 && count >= 8 && per_period == 0 && which < 2;
+        let e = match result {
+            Ok(e) => e,
+            Err(err) => {
+                prop_assert!(!wide, "cut-offs {lower_cutoff} to {upper}: {err}");
+                prop_assert!(
+                    matches!(
+                        err,
+                        FractalError::TooFewScales { .. }
+                            | FractalError::NoScalingRange { .. }
+                            | FractalError::NoWholePeriods { .. }
+                            | FractalError::TooFewCentres { .. }
+                    ),
+                    "unexpected error {err}"
+                );
+                return Ok(());
+            }
+        };
+        // Box sizes are divisors of the set size, taken to 10⁻⁹ of the cut-offs so that
+        // roundoff in the size does not decide whether a scale is measured.
+        let (lo, hi) = e.range();
+        let slack = 1e-9;
+        prop_assert!(lo >= lower_cutoff * (1.0 - slack), "{lo} below {lower_cutoff}");
+        prop_assert!(hi <= size * (1.0 + slack) && hi <= e.cutoffs().1 * (1.0 + slack));
+        prop_assert!(e.points().iter().all(|p| p.scale >= lower_cutoff * (1.0 - slack)));
+        prop_assert!(e.fitted_points().len() >= 3);
+        // The stated error includes the spread over the family of fit ranges.
+        prop_assert!(e.total_error() >= e.systematic_error() && e.systematic_error() >= 0.0);
     }
 }
 

@@ -6,7 +6,9 @@
 
 use glam::DVec2;
 use granular_aggregation::{Cluster, Growth, OffLattice};
-use granular_fractal::{BoxCounting, Correlation, Cutoff, Ensemble, Gyration, Sandbox, Scales};
+use granular_fractal::{
+    BoxCounting, Correlation, Cutoff, Ensemble, Estimator, Gyration, MassRadius, Sandbox, Scales,
+};
 
 const CLUSTERS: u64 = 4;
 const PARTICLES: usize = 100_000;
@@ -52,4 +54,21 @@ fn every_estimator_reads_dla_dimension() {
         "gyration",
         &Ensemble::measure(&Gyration::default(), &sets).unwrap(),
     );
+    // About the seed (the first particle), out to half the cluster radius, with the defaults.
+    let mass_radius = Ensemble::measure(&MassRadius::default(), &sets).unwrap();
+    check("mass-radius", &mass_radius);
+    // Each cluster's stated ± (fit and range family) against the scatter between clusters:
+    // the stated error must not be smaller than the ensemble's standard deviation by more
+    // than the factor 2 that four clusters leave on a standard deviation (χ² with 3 degrees
+    // of freedom: σ̂/σ < 0.5 with probability ~8 %).
+    let stated: Vec<f64> = sets
+        .iter()
+        .map(|c| MassRadius::default().estimate(c).unwrap().total_error())
+        .collect();
+    let mean_stated = stated.iter().sum::<f64>() / stated.len() as f64;
+    eprintln!(
+        "mass-radius: stated ± {mean_stated:.4}, ensemble σ {:.4}",
+        mass_radius.std_dev()
+    );
+    assert!(mean_stated >= 0.5 * mass_radius.std_dev());
 }

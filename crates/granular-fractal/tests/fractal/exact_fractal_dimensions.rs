@@ -12,14 +12,21 @@
 //!   jumps at the sizes of the gaps and tunnels next to it), but every test fractal in its
 //!   construction order is a hierarchical (cluster–cluster) growth, read at completed
 //!   generations ([`Gyration::generations`]);
-//! - the sandbox and the correlation function on the Menger sponge: depth 6 and an upper
-//!   cut-off of L/12, see [`menger_sponge_ball_methods`].
+//! - the sandbox on the Menger sponge: depth 6 and an upper cut-off of L/12, see
+//!   [`menger_sponge_ball_methods`];
+//! - the correlation function counts every pair without edge correction by default, right
+//!   for the sparse sets; the sets that fill their box (carpet, sponge, line, square, cube)
+//!   take the window correction ([`EdgeCorrection::Window`]); on the Cantor set and dusts,
+//!   whose shell counts jump at the construction's gaps, and on the Vicsek fractals it is
+//!   read at radii commensurate with the ratio 1/3, the wobble fitted out
+//!   ([`Correlation::self_similar`]).
 
 use glam::{DVec2, DVec3};
 use granular_core::{PointSet, Vector};
 use granular_fractal::test_fractals::{self as tf, TestFractal};
 use granular_fractal::{
-    BoxCounting, Correlation, Cutoff, Estimate, Estimator, FractalError, Gyration, Sandbox, Scales,
+    BoxCounting, Correlation, Cutoff, EdgeCorrection, Estimate, Estimator, FractalError, Gyration,
+    Sandbox, Scales,
 };
 
 /// Issue 8's tolerance on the fractals.
@@ -64,20 +71,66 @@ fn assert_within<V: Vector>(
     );
 }
 
+/// How the correlation function is read on a set.
+#[derive(Clone, Copy)]
+enum Pairs {
+    /// The defaults.
+    Defaults,
+    /// The window edge correction, for a set that fills its box.
+    Window,
+    /// The window edge correction with shells from this many particle sizes.
+    WindowFrom(f64),
+    /// Radii commensurate with this similarity ratio, log-periodic fit.
+    SelfSimilar(f64),
+}
+
+impl Pairs {
+    fn run<V: Vector>(self, set: &TestFractal<V>, tolerance: f64) {
+        let (how, c) = match self {
+            Self::Defaults => ("correlation", Ok(Correlation::default())),
+            Self::Window => (
+                "correlation, window",
+                Ok(Correlation::default().edge_correction(EdgeCorrection::Window)),
+            ),
+            Self::WindowFrom(lower) => (
+                "correlation, window, low",
+                Scales::new(Cutoff::ParticleSizes(lower), Cutoff::SetFraction(0.25), 24).map(|s| {
+                    Correlation::default()
+                        .edge_correction(EdgeCorrection::Window)
+                        .scales(s)
+                }),
+            ),
+            Self::SelfSimilar(r) => (
+                "correlation, log-periodic",
+                Correlation::default().self_similar(r, 4),
+            ),
+        };
+        assert_within(set, how, c.and_then(|c| c.estimate(set)), tolerance);
+    }
+}
+
 /// Box counting, sandbox and correlation with their defaults, and gyration in `growth`.
 fn defaults<V: Vector>(set: &TestFractal<V>, growth: Growth, tolerance: f64) {
+    with_pairs(set, Pairs::Defaults, growth, tolerance);
+}
+
+/// Box counting and sandbox with their defaults, correlation read as `pairs`, and gyration
+/// in `growth`.
+fn with_pairs<V: Vector>(set: &TestFractal<V>, pairs: Pairs, growth: Growth, tolerance: f64) {
     measure(
         set,
         ("box counting", BoxCounting::default()),
+        pairs,
         growth,
         tolerance,
     );
 }
 
-/// `boxes`, the sandbox and correlation with their defaults, and gyration in `growth`.
+/// `boxes`, the sandbox with its defaults, correlation as `pairs`, and gyration in `growth`.
 fn measure<V: Vector>(
     set: &TestFractal<V>,
     (how, boxes): (&str, BoxCounting),
+    pairs: Pairs,
     growth: Growth,
     tolerance: f64,
 ) {
@@ -89,12 +142,7 @@ fn measure<V: Vector>(
     );
     assert_within(set, how, boxes.estimate(set), tolerance);
     assert_within(set, "sandbox", Sandbox::default().estimate(set), tolerance);
-    assert_within(
-        set,
-        "correlation",
-        Correlation::default().estimate(set),
-        tolerance,
-    );
+    pairs.run(set, tolerance);
     gyration(set, growth, tolerance);
 }
 
@@ -125,8 +173,9 @@ fn sierpinski_triangle() {
 
 #[test]
 fn sierpinski_carpet() {
-    defaults(
+    with_pairs(
         &tf::sierpinski_carpet(6).unwrap(),
+        Pairs::Window,
         Growth::FromCentre,
         FRACTAL,
     );
@@ -139,15 +188,17 @@ fn koch_curve() {
 
 #[test]
 fn vicsek_2d_and_3d() {
-    defaults(
+    with_pairs(
         &tf::vicsek::<DVec2>(8).unwrap(),
+        Pairs::SelfSimilar(1.0 / 3.0),
         Growth::FromCentre,
         FRACTAL,
     );
     // In 3D the minimal box of the cross is oblique to its arms; a grid along the arms (the
     // coordinate frame) reads 1.74 at depth 6 and 1.69 at depth 7 (docs/validation.md).
-    defaults(
+    with_pairs(
         &tf::vicsek::<DVec3>(6).unwrap(),
+        Pairs::SelfSimilar(1.0 / 3.0),
         Growth::FromCentre,
         FRACTAL,
     );
@@ -155,8 +206,9 @@ fn vicsek_2d_and_3d() {
 
 #[test]
 fn cantor_set() {
-    defaults(
+    with_pairs(
         &tf::cantor_set::<DVec2>(17).unwrap(),
+        Pairs::SelfSimilar(1.0 / 3.0),
         Growth::FromCentre,
         FRACTAL,
     );
@@ -166,13 +218,15 @@ fn cantor_set() {
 fn cantor_dust_2d_and_random_dust() {
     // Grown from the centre the dusts read 1.15 and 1.09: the central seed sits at a corner
     // of the largest gap. Their construction is a growth by generations of 4 copies.
-    defaults(
+    with_pairs(
         &tf::cantor_dust::<DVec2>(9).unwrap(),
+        Pairs::SelfSimilar(1.0 / 3.0),
         Growth::Generations(4),
         FRACTAL,
     );
-    defaults(
+    with_pairs(
         &tf::random_cantor_dust::<DVec2>(9, 4, 1).unwrap(),
+        Pairs::SelfSimilar(1.0 / 3.0),
         Growth::Generations(4),
         FRACTAL,
     );
@@ -189,6 +243,7 @@ fn cantor_dust_3d() {
     measure(
         &dust,
         ("box counting, log-periodic", log_periodic(1.0 / 3.0)),
+        Pairs::SelfSimilar(1.0 / 3.0),
         Growth::Generations(8),
         FRACTAL,
     );
@@ -206,6 +261,7 @@ fn menger_sponge() {
         BoxCounting::default().estimate(&sponge),
         FRACTAL,
     );
+    Pairs::Window.run(&sponge, FRACTAL);
     gyration(&sponge, Growth::Generations(20), FRACTAL);
 }
 
@@ -232,24 +288,31 @@ fn menger_sponge_ball_methods() {
         Sandbox::default().scales(radii).estimate(&sponge),
         FRACTAL,
     );
-    assert_within(
-        &sponge,
-        "correlation to L/12",
-        Correlation::default().scales(radii).estimate(&sponge),
-        FRACTAL,
-    );
 }
 
 #[test]
 fn line_square_and_cube() {
-    defaults(&tf::line::<DVec2>(17).unwrap(), Growth::FromCentre, COMPACT);
-    defaults(&tf::line::<DVec3>(17).unwrap(), Growth::FromCentre, COMPACT);
-    defaults(
-        &tf::filled_square::<DVec2>(9).unwrap(),
+    let filling =
+        |set: &TestFractal<_>| with_pairs(set, Pairs::Window, Growth::FromCentre, COMPACT);
+    filling(&tf::line::<DVec2>(17).unwrap());
+    with_pairs(
+        &tf::line::<DVec3>(17).unwrap(),
+        Pairs::Window,
         Growth::FromCentre,
         COMPACT,
     );
-    defaults(&tf::filled_cube(6).unwrap(), Growth::FromCentre, COMPACT);
+    filling(&tf::filled_square::<DVec2>(9).unwrap());
+    // The cube of 64 points a side spans only a factor 4 between the defaults' cut-offs, and
+    // the shells' mid-radii less than the factor 4 a fit needs: its shells start at 2
+    // spacings.
+    let cube = tf::filled_cube(6).unwrap();
+    measure(
+        &cube,
+        ("box counting", BoxCounting::default()),
+        Pairs::WindowFrom(2.0),
+        Growth::FromCentre,
+        COMPACT,
+    );
 }
 
 /// Box sides L/(q·b^j) lay every copy of level j on the grid the whole set sees at L/q, so
@@ -271,4 +334,27 @@ fn commensurate_box_counting_is_exact_on_aligned_sets() {
     exact(&tf::menger_sponge(4).unwrap(), 1.0 / 3.0);
     exact(&tf::cantor_set::<DVec2>(14).unwrap(), 1.0 / 3.0);
     exact(&tf::filled_square::<DVec2>(8).unwrap(), 0.5);
+}
+
+/// The mass within r of a point of the set scales as r^D at every point of an Ahlfors-regular
+/// set (a self-similar set with its uniform measure); about the centre of the triangle,
+/// carpet and square grown outward from it, to half the radius, with the defaults.
+#[test]
+fn mass_radius_about_the_seed() {
+    fn about_seed<V: Vector>(set: &TestFractal<V>, tolerance: f64) {
+        let grown = set.grown_from_centre();
+        assert_within(
+            set,
+            "mass-radius",
+            granular_fractal::MassRadius::default().estimate(&grown),
+            tolerance,
+        );
+    }
+    about_seed(&tf::sierpinski_triangle(11).unwrap(), FRACTAL);
+    about_seed(&tf::sierpinski_carpet(6).unwrap(), FRACTAL);
+    about_seed(&tf::filled_square::<DVec2>(9).unwrap(), COMPACT);
+    let few = granular_fractal::MassRadius::default()
+        .seed(10)
+        .estimate(&vec![DVec2::ZERO, DVec2::X]);
+    assert!(matches!(few, Err(FractalError::Parameter(_))), "{few:?}");
 }

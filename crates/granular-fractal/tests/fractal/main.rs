@@ -4,4 +4,5 @@
 mod box_counts_and_fit_ranges;
 mod dla_cluster;
 mod exact_fractal_dimensions;
+mod multifractal_spectra;
 mod rigid_motion_invariance;

@@ -26,7 +26,7 @@ fn invariant<V: Vector>(
 ) -> Vec<f64> {
     let boxes = BoxCounting::default();
     let base = boxes.estimate(set).unwrap().dimension();
-    let base_sandbox = sandbox.then(|| Sandbox::default().estimate(set).unwrap().dimension());
+    let base_sandbox = sandbox.then(|| Sandbox::default().estimate(set).unwrap());
     let mut moved_answers = Vec::new();
     for k in 0..motions {
         let motion = RigidMotion::random(&mut rng::stream(seed, k), 1000.0);
@@ -42,17 +42,19 @@ fn invariant<V: Vector>(
             "{}: {base} moved to {d}",
             set.name()
         );
-        if let Some(base_sandbox) = base_sandbox {
+        if let Some(base) = &base_sandbox {
+            let base_sandbox = base.dimension();
             let s = Sandbox::default().estimate(&moved).unwrap().dimension();
             eprintln!(
                 "{:20} motion {k}: sandbox {base_sandbox:.5} -> {s:.5} ({:+.1e})",
                 set.name(),
                 s - base_sandbox
             );
-            // The sandbox draws its centres by index, but which of them lie in the core
-            // depends on the axis-aligned extent, so it moves by a little more.
+            // The sandbox draws its centres by index, but which points lie in the core is
+            // decided on the axis-aligned extent, so a moved set draws other centres and
+            // reaches: issue 8's bound applies to it as to box counting.
             assert!(
-                (s - base_sandbox).abs() < 0.025,
+                (s - base_sandbox).abs() < SHIFT,
                 "{}: sandbox {base_sandbox} moved to {s}",
                 set.name()
             );
@@ -163,7 +165,12 @@ fn the_coordinate_frame_sees_the_boundary_of_a_turned_square() {
 /// the estimators work relative to the set's own corner, seed and centres.
 #[test]
 fn far_from_the_origin_every_estimator_reads_the_same() {
-    fn far<V: Vector>(set: &TestFractal<V>, boxes: BoxCounting, gyration: Gyration, grow: bool) {
+    fn far<V: Vector>(
+        set: &TestFractal<V>,
+        (boxes, pairs): (BoxCounting, Correlation),
+        gyration: Gyration,
+        grow: bool,
+    ) {
         let order = |s: &TestFractal<V>| {
             if grow {
                 s.grown_from_centre()
@@ -175,7 +182,7 @@ fn far_from_the_origin_every_estimator_reads_the_same() {
             [
                 boxes.estimate(s).unwrap().dimension(),
                 Sandbox::default().estimate(s).unwrap().dimension(),
-                Correlation::default().estimate(s).unwrap().dimension(),
+                pairs.estimate(s).unwrap().dimension(),
                 gyration.estimate(&order(s)).unwrap().dimension(),
             ]
         };
@@ -216,14 +223,18 @@ fn far_from_the_origin_every_estimator_reads_the_same() {
     }
     far(
         &tf::sierpinski_triangle(10).unwrap(),
-        BoxCounting::default(),
+        (BoxCounting::default(), Correlation::default()),
         Gyration::default(),
         true,
     );
-    // The 3D dust with its commensurate box sides and growth by generations of 8 copies.
+    // The 3D dust with its commensurate box sides and radii and growth by generations of 8
+    // copies.
     far(
         &tf::cantor_dust::<DVec3>(5).unwrap(),
-        BoxCounting::default().self_similar(1.0 / 3.0, 4).unwrap(),
+        (
+            BoxCounting::default().self_similar(1.0 / 3.0, 4).unwrap(),
+            Correlation::default().self_similar(1.0 / 3.0, 4).unwrap(),
+        ),
         Gyration::default().generations(8).unwrap(),
         false,
     );
