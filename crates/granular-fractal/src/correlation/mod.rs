@@ -48,9 +48,9 @@ const CELLS_PER_SWITCH: f64 = 8.0;
 ///
 /// ```
 /// use granular_fractal::{Correlation, Estimator, test_fractals};
-/// let dust = test_fractals::cantor_dust::<glam::DVec2>(7)?;
-/// let e = Correlation::default().estimate(&dust)?;
-/// assert!((e.dimension() - dust.dimension()).abs() < 0.05, "{e}");
+/// let triangle = test_fractals::sierpinski_triangle(10)?;
+/// let e = Correlation::default().estimate(&triangle)?;
+/// assert!((e.dimension() - triangle.dimension()).abs() < 0.05, "{e}");
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]

@@ -31,12 +31,16 @@ use crate::scales::Scales;
 /// (the support's box count), so that τ(q), α and f come from the same scales.
 ///
 /// ```
-/// use granular_fractal::multifractal::{BoxMoments, Measure};
-/// use granular_fractal::test_fractals;
+/// use granular_fractal::multifractal::BoxMoments;
+/// use granular_fractal::{Cutoff, FitRange, Scales, test_fractals};
 /// let gasket = test_fractals::weighted_sierpinski(9, [0.5, 0.3, 0.2])?;
-/// let s = BoxMoments::default().spectrum(gasket.measure(), &[0.0, 1.0, 2.0])?;
+/// // Sides L/2^j hold whole copies of the gasket: the moments are exact.
+/// let dyadic = Scales::new(Cutoff::ParticleSizes(2.0), Cutoff::SetFraction(0.25), 24)?
+///     .per_period(0.5, 1)?;
+/// let boxes = BoxMoments::default().scales(dyadic).fit(FitRange::ALL);
+/// let s = boxes.spectrum(gasket.measure(), &[-2.0, 0.0, 1.0, 2.0, 4.0])?;
 /// for p in s.points() {
-///     assert!((p.dimension - gasket.generalized_dimension(p.q)).abs() < 0.02, "{p:?}");
+///     assert!((p.dimension - gasket.generalized_dimension(p.q)).abs() < 1e-9, "{p:?}");
 /// }
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```

@@ -45,6 +45,7 @@ pub fn standard_q() -> Vec<f64> {
 ///
 /// ```
 /// use granular_fractal::multifractal::Measure;
+/// use granular_core::PointSet;
 /// use glam::DVec2;
 /// let m = Measure::new(vec![DVec2::ZERO, DVec2::X, DVec2::Y], &[3.0, 1.0, 0.0])?;
 /// assert_eq!(m.len(), 2); // the support: the zero weight is dropped
