@@ -1,6 +1,7 @@
 //! The growth-probability (harmonic) measure of an off-lattice DLA cluster: grows one 2D
 //! cluster, samples where the next particle would stick with probe walkers of the growth
-//! loop, and pictures the measure.
+//! loop, pictures the measure and computes its generalized dimensions D_q and f(α) spectrum
+//! with granular-fractal's box moments.
 //!
 //! ```text
 //! cargo run --release --example dla_multifractal -- [--particles 20000]
@@ -9,8 +10,9 @@
 //!
 //! Writes `measure.png` (the cluster, each disc coloured by the log of its hit count, grey
 //! where no probe stuck: the screened fjords), `ranked.svg` (the per-particle probabilities
-//! in decreasing order, log-log: a few tips take most of the growth) and `hits.csv`
-//! (`x,y,hits` in growth order). Ends with the `name: value` block: particles, probes, the
+//! in decreasing order, log-log: a few tips take most of the growth), `dq.svg` (D_q for
+//! q = −4 … 8 with its error bars, against Makarov's D_1 = 1 and Halsey's D_3 = D/2),
+//! `f_alpha.svg` (the f(α) spectrum) and `hits.csv` (`x,y,hits` in growth order). Ends with the `name: value` block: particles, probes, the
 //! share of particles hit, the entropy S = −Σ p ln p of the per-particle measure and the
 //! share of the growth taken by the 1 % most probable particles.
 
@@ -20,6 +22,7 @@ use std::path::Path;
 
 use clap::Parser;
 use granular::aggregation::{Cluster, Growth, OffLattice};
+use granular::fractal::multifractal::{BoxMoments, Measure, Spectrum, standard_q};
 use granular::prelude::DVec2;
 use granular_examples::scenes::timing::cpu_seconds;
 use granular_examples::svg::{Plot, Series, Style, viridis};
@@ -72,6 +75,17 @@ fn run() -> Result<(), String> {
         .write(&out.join("ranked.svg"))
         .map_err(|e| e.to_string())?;
     write_csv(&cluster, &hits, &out.join("hits.csv")).map_err(|e| e.to_string())?;
+    let measure = Measure::from_counts(cluster.positions(), &hits).map_err(|e| e.to_string())?;
+    let spectrum = BoxMoments::default()
+        .spectrum(&measure, &standard_q())
+        .map_err(|e| e.to_string())?;
+    let spectrum_cpu = cpu_seconds() - probed;
+    dimensions_plot(&spectrum)
+        .write(&out.join("dq.svg"))
+        .map_err(|e| e.to_string())?;
+    f_alpha_plot(&spectrum)
+        .write(&out.join("f_alpha.svg"))
+        .map_err(|e| e.to_string())?;
 
     let m = probes as f64;
     let hit = hits.iter().filter(|&&h| h > 0).count();
@@ -90,7 +104,17 @@ fn run() -> Result<(), String> {
         .line("probes", probes)
         .num("share of particles hit", hit as f64 / n as f64, 4)
         .num("entropy of the measure", entropy, 5)
-        .num("growth share of the top 1 %", top, 4)
+        .num("growth share of the top 1 %", top, 4);
+    for q in [0.0, 1.0, 2.0, 3.0] {
+        if let Some(p) = spectrum.at(q) {
+            report.line(
+                &format!("D_{q} (box moments)"),
+                format!("{:.3} ± {:.3}", p.dimension, p.error()),
+            );
+        }
+    }
+    report
+        .num("cpu seconds of the spectrum", spectrum_cpu, 4)
         .num("cpu seconds growing", grown - start, 4)
         .num("cpu seconds probing", probed - grown, 4)
         .line("output", out.display());
@@ -151,6 +175,38 @@ fn ranked(hits: &[u64], probes: u64) -> Plot {
     )
     .log(true, true);
     plot.add(Series::new("hits / probes", points, Style::Line));
+    plot
+}
+
+/// D_q against q with error bars (fit and systematic), and the two exact values.
+fn dimensions_plot(spectrum: &Spectrum) -> Plot {
+    let points = spectrum.points();
+    let line = points.iter().map(|p| (p.q, p.dimension)).collect();
+    let low = points
+        .iter()
+        .map(|p| (p.q, p.dimension - p.error()))
+        .collect();
+    let high = points
+        .iter()
+        .map(|p| (p.q, p.dimension + p.error()))
+        .collect();
+    let mut plot = Plot::new("Generalized dimensions of the harmonic measure", "q", "D_q");
+    plot.add(Series::new("D_q (box moments)", line, Style::Points))
+        .add(Series::new("D_q − error", low, Style::Line))
+        .add(Series::new("D_q + error", high, Style::Line))
+        .add(Series::new(
+            "Makarov D_1 = 1, Halsey D_3 = 0.855",
+            vec![(1.0, 1.0), (3.0, 0.855)],
+            Style::Dashed,
+        ));
+    plot
+}
+
+/// The f(α) spectrum, each point one order q.
+fn f_alpha_plot(spectrum: &Spectrum) -> Plot {
+    let points = spectrum.points().iter().map(|p| (p.alpha, p.f)).collect();
+    let mut plot = Plot::new("f(α) of the harmonic measure", "α", "f(α)");
+    plot.add(Series::new("f(α), q = −4 … 8", points, Style::Line));
     plot
 }
 

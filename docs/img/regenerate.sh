@@ -23,6 +23,8 @@ cp "$out/pile/pile_contact.svg" "$img/pile_contact.svg"
 cp "$out/pile/pile_soft.svg" "$img/pile_soft.svg"
 cp "$out/dla_multifractal/measure.png" "$img/dla_harmonic_measure.png"
 cp "$out/dla_multifractal/ranked.svg" "$img/dla_harmonic_ranked.svg"
+cp "$out/dla_multifractal/dq.svg" "$img/dla_harmonic_dq.svg"
+cp "$out/dla_multifractal/f_alpha.svg" "$img/dla_harmonic_f_alpha.svg"
 for model in off_lattice lattice sticking substrate dbm_eta0 dbm_eta1 dbm_eta2; do
     cp "$out/dla_gallery/$model.png" "$img/dla_$model.png"
 done
