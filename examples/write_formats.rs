@@ -70,8 +70,8 @@ fn write_all<V: Vector>(
     LammpsData::from_particles(&p, &frame)?.write(&mut data)?;
     std::fs::write(out.join(format!("{stem}.data")), data)?;
     let mut dump = Vec::new();
-    io::write_lammps_dump(&p, 0, 0.0, &frame, &mut dump)?;
-    io::write_lammps_dump(&p, 100, 0.1, &frame, &mut dump)?;
+    io::write_lammps_dump(&p, 0, &frame, &mut dump)?;
+    io::write_lammps_dump(&p, 100, &frame, &mut dump)?;
     std::fs::write(out.join(format!("{stem}.dump")), dump)?;
     io::write_extxyz_file(&p, 0.0, &frame, &out.join(format!("{stem}.extxyz")))?;
     let mut series = VtuSeries::new(out, &stem);

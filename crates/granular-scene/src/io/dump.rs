@@ -14,24 +14,23 @@ use crate::particles::{Mass, MaterialId, ParticleInit, Particles};
 /// The columns every frame carries, in order (LAMMPS `dump custom` names).
 const COLUMNS: &str = "id type radius mass x y z vx vy vz omegax omegay omegaz";
 
-/// Writes one frame: `ITEM: TIMESTEP`, `ITEM: TIME`, the atom count, the box (`pp` on a
+/// Writes one frame: `ITEM: TIMESTEP`, the atom count, the box (`pp` on a
 /// periodic axis, `fm` otherwise; 2D: z from −½ to ½) and one atom per particle with
 /// [`COLUMNS`]. The atom type is the material id plus one (LAMMPS types start at 1);
 /// an immovable particle's mass is written `inf`. Frames appended to one file make a
-/// trajectory that OVITO, VMD and `read_dump` read.
+/// trajectory that OVITO, VMD and `read_dump` read. The simulated time is not written: LAMMPS's
+/// `read_dump` before 2022 refuses an `ITEM: TIME` block (the reader accepts one).
 ///
 /// # Errors
 /// Any write error.
 pub fn write_lammps_dump<V: Vector, S: Spin>(
     p: &Particles<V, S>,
     step: u64,
-    time: f64,
     frame: &FrameBox<V>,
     out: &mut impl Write,
 ) -> std::io::Result<()> {
     let (lo, hi) = corners3(frame);
     writeln!(out, "ITEM: TIMESTEP\n{step}")?;
-    writeln!(out, "ITEM: TIME\n{time:?}")?;
     writeln!(out, "ITEM: NUMBER OF ATOMS\n{}", p.len())?;
     let flag = |b: bool| if b { "pp" } else { "fm" };
     writeln!(

@@ -98,29 +98,22 @@ fn dump_round_trip<V: Vector>() {
     )
     .unwrap();
     let mut buf = Vec::new();
-    io::write_lammps_dump(&p, 7, 0.5, &frame::<V>(), &mut buf).unwrap();
-    io::write_lammps_dump(&p, 9, 0.75, &frame::<V>(), &mut buf).unwrap();
+    io::write_lammps_dump(&p, 7, &frame::<V>(), &mut buf).unwrap();
+    io::write_lammps_dump(&p, 9, &frame::<V>(), &mut buf).unwrap();
     let text = String::from_utf8(buf).unwrap();
     // The format as `read_dump` expects it, read here line by line.
     let lines: Vec<&str> = text.lines().collect();
     assert_eq!(
-        lines[..6],
-        [
-            "ITEM: TIMESTEP",
-            "7",
-            "ITEM: TIME",
-            "0.5",
-            "ITEM: NUMBER OF ATOMS",
-            "12"
-        ]
+        lines[..4],
+        ["ITEM: TIMESTEP", "7", "ITEM: NUMBER OF ATOMS", "12"]
     );
-    assert_eq!(lines[6], "ITEM: BOX BOUNDS pp fm fm");
+    assert_eq!(lines[4], "ITEM: BOX BOUNDS pp fm fm");
     assert_eq!(
-        lines[10],
+        lines[8],
         "ITEM: ATOMS id type radius mass x y z vx vy vz omegax omegay omegaz"
     );
     for i in 0..p.len() {
-        let v = numbers(lines[11 + i]);
+        let v = numbers(lines[9 + i]);
         assert_eq!(
             bits(&v[..2]),
             bits(&[(i + 1) as f64, f64::from(p.materials()[i]) + 1.0])
@@ -134,10 +127,8 @@ fn dump_round_trip<V: Vector>() {
     // The library's reader gives back the particles of both frames.
     let frames = io::read_lammps_dump(&text, "test.dump").unwrap();
     assert_eq!(frames.len(), 2);
-    assert_eq!(
-        (frames[1].step, frames[1].time.to_bits()),
-        (9, 0.75f64.to_bits())
-    );
+    assert_eq!(frames[1].step, 9);
+    assert!(frames[1].time.is_nan(), "no ITEM: TIME was written");
     assert_eq!(frames[0].periodic, [true, false, false]);
     let inits = frames[0].particle_inits::<V>().unwrap();
     let mut back = Particles::<V, Spinning>::new();
@@ -165,6 +156,23 @@ fn dump_round_trip<V: Vector>() {
 fn lammps_dump_round_trips_in_2d_and_3d() {
     dump_round_trip::<DVec2>();
     dump_round_trip::<DVec3>();
+}
+
+#[test]
+fn a_dump_frame_with_a_time_item_is_read() {
+    // `dump_modify time yes` in newer LAMMPS adds ITEM: TIME after the step.
+    let text = "ITEM: TIMESTEP\n3\nITEM: TIME\n0.25\nITEM: NUMBER OF ATOMS\n1\n\
+                ITEM: BOX BOUNDS pp pp fm\n0 1\n0 1\n0 1\nITEM: ATOMS id x y z radius\n\
+                1 0.5 0.25 0.75 0.1\n";
+    let frames = io::read_lammps_dump(text, "t.dump").unwrap();
+    assert_eq!(frames.len(), 1);
+    assert_eq!(
+        (frames[0].step, frames[0].time.to_bits()),
+        (3, 0.25f64.to_bits())
+    );
+    let a = frames[0].atoms[0];
+    assert_eq!(bits(&a.position.to_array()), bits(&[0.5, 0.25, 0.75]));
+    assert_eq!(frames[0].periodic, [true, true, false]);
 }
 
 #[test]
