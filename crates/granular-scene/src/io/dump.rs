@@ -14,12 +14,13 @@ use crate::particles::{Mass, MaterialId, ParticleInit, Particles};
 /// The columns every frame carries, in order (LAMMPS `dump custom` names).
 const COLUMNS: &str = "id type radius mass x y z vx vy vz omegax omegay omegaz";
 
-/// Writes one frame: `ITEM: TIMESTEP`, the atom count, the box (`pp` on a
-/// periodic axis, `fm` otherwise; 2D: z from −½ to ½) and one atom per particle with
-/// [`COLUMNS`]. The atom type is the material id plus one (LAMMPS types start at 1);
-/// an immovable particle's mass is written `inf`. Frames appended to one file make a
-/// trajectory that OVITO, VMD and `read_dump` read. The simulated time is not written: LAMMPS's
-/// `read_dump` before 2022 refuses an `ITEM: TIME` block (the reader accepts one).
+/// Writes one frame: `ITEM: TIMESTEP`, the atom count, the box (`pp` on a periodic axis,
+/// `fm` otherwise; 2D: z from −½ to ½) and one atom per particle with the columns
+/// `id type radius mass x y z vx vy vz omegax omegay omegaz`. The atom type is the material
+/// id plus one (LAMMPS types start at 1); an immovable particle's mass is written `inf`.
+/// Frames appended to one file make a trajectory that OVITO, VMD and `read_dump` read. The
+/// simulated time is not written: LAMMPS's `read_dump` before 2022 refuses an `ITEM: TIME`
+/// block (the reader accepts one).
 ///
 /// # Errors
 /// Any write error.
@@ -148,7 +149,7 @@ pub(crate) fn angular<V: Vector>(w: DVec3) -> V::Angular {
 }
 
 /// Reads every frame of a LAMMPS dump file whose `ITEM: ATOMS` line names at least `id`,
-/// `x y z` and `radius` (the other columns of [`COLUMNS`] default to zero, type to 1 and
+/// `x y z` and `radius` (the other columns of a written frame default to zero, type to 1 and
 /// mass to NaN; further columns are ignored).
 ///
 /// # Errors
