@@ -12,7 +12,7 @@ use clap::{Args, Command, CommandFactory, FromArgMatches, Parser};
 /// The `--out DIR` option of every example.
 #[derive(Debug, Clone, Default, Args)]
 pub struct Output {
-    /// Output folder [default: out/<example name>]
+    /// Output folder [default: out/EXAMPLE, the example's name]
     #[arg(long, value_name = "DIR")]
     pub out: Option<PathBuf>,
 }
