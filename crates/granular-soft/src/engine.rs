@@ -294,6 +294,15 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     wall_speed: f64,
 }
 
+/// Which state columns a finiteness check reads.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+enum Columns5 {
+    /// Forces and torques (what a step computes).
+    ForcesOnly,
+    /// Positions, velocities and angular velocities too.
+    All,
+}
+
 /// What a step must rebuild before its forces.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Rebuild {
@@ -626,7 +635,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         core::mem::swap(&mut self.torque, &mut self.prev_torque);
         let result = self
             .compute_forces(t, dt)
-            .and_then(|()| self.check_finite(t));
+            .and_then(|()| self.check_finite(t, Columns5::ForcesOnly));
         self.since_anchor += 1;
         self.time = self.anchor + self.since_anchor as f64 * self.dt;
         self.steps += 1;
@@ -864,8 +873,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             }
         }
         self.finish(&mut pending);
-        // The last correction moved the state after the step's own check.
-        self.check_finite(self.time)
+        // Every column once per call (a step checks the forces and torques it computed).
+        self.check_finite(self.time, Columns5::All)
             .map_err(|e| (e, taken.saturating_sub(1)))?;
         if self.time < t {
             self.set_time(t);
@@ -873,12 +882,20 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         Ok(())
     }
 
-    /// An error naming the first particle with a non-finite entry in any state column.
-    fn check_finite(&self, t: f64) -> Result<(), SoftError> {
+    /// An error naming the first particle with a non-finite entry in the forces and torques,
+    /// and with `All` in the positions and (angular) velocities too.
+    ///
+    /// A step computes new forces and torques from the state; the state follows from them
+    /// and from its finite predecessor, so checking the forces at every step finds a NaN or
+    /// infinity at the step that produced it. Only an overflow of x or v themselves (values
+    /// near 10³⁰⁸) would wait for the check of every column at the end of the call. Reading
+    /// two columns per step rather than five keeps the check's memory traffic small.
+    fn check_finite(&self, t: f64, which: Columns5) -> Result<(), SoftError> {
+        let state = which == Columns5::All;
         let columns = StateColumns::<V, S> {
-            x: &self.x,
-            v: &self.v,
-            w: &self.w,
+            x: if state { &self.x } else { &[] },
+            v: if state { &self.v } else { &[] },
+            w: if state { &self.w } else { &[] },
             force: &self.force,
             torque: &self.torque,
         };

@@ -153,18 +153,24 @@ impl<V: Vector, N: NormalLaw> ContactForce<V, Spinning> for Frictional<N> {
         let n = c.normal;
         // Turn the stored force into the current tangent plane, keeping its length: project,
         // then rescale. The rescale is never skipped: a projection alone shortens the force by
-        // δθ²/2 per step, ≈ π δθ per rotation of a rolling contact. The factor is applied as
-        // 1 + u, u = √(1 + w) − 1 = w/(1 + √(1 + w)), w = along²/kept: a rounded factor
-        // √(old/kept) would carry the same rounding error step after step at a steady turn
-        // (1 + δθ²/2 on the grid of doubles near 1), a bias of up to 10⁻¹⁶ per step.
+        // δθ²/2 per step, ≈ π δθ per rotation of a rolling contact. With q = (f·n)²/|f|²
+        // (sin² of the turn) the factor is 1/√(1 − q) = 1 + u, u = q/2 + 3q²/8 + 5q³/16 + …:
+        // for the small turns of a step (q < 10⁻⁴) the series, whose first neglected term
+        // 35q⁴/128 is below 3e-17, keeps u to its own relative precision — a factor rounded to
+        // the grid of doubles near 1 would repeat the same rounding step after step at a
+        // steady turn, a bias of up to 10⁻¹⁶ per step — and costs no square root. 1/|f|²
+        // depends on the history alone, so its division does not wait for the normal.
         let mut spring = h.spring;
+        let inv_old = 1.0 / spring.length_squared();
         let along = spring.dot(n);
         spring -= n * along;
         if along != 0.0 {
-            let kept = spring.length_squared();
-            spring = if kept > 0.0 {
-                let w = along * along / kept;
-                spring + spring * (w / (1.0 + (1.0 + w).sqrt()))
+            // along ≠ 0 implies |f| > 0: inv_old is finite here.
+            let q = along * along * inv_old;
+            spring = if q < 1e-4 {
+                spring + spring * (q * (0.5 + q * (0.375 + q * 0.3125)))
+            } else if q < 1.0 {
+                spring * (1.0 / (1.0 - q).sqrt())
             } else {
                 V::ZERO
             };

@@ -2,7 +2,9 @@
 //! turning together) keeps its length: the stored force is turned into each new tangent
 //! plane and rescaled to its former length. Checked over full rotations of the normal at
 //! the step sizes of a slowly rolling contact (turns of 10⁻⁴–10⁻³ rad per step), where a
-//! rescale skipped for small turns would lose ≈ π δθ of the force per rotation.
+//! rescale skipped for small turns would lose ≈ π δθ of the force per rotation, and at a
+//! coarse turn (0.063 rad per step), where the rescale takes its closed form rather than
+//! its series.
 
 use glam::DVec3;
 use granular_core::Spinning;
@@ -16,7 +18,7 @@ fn the_spring_keeps_its_length_through_full_rotations() {
     let normal = LinearSpringDashpot::new(1e3, 0.0, LinearVariant::Tensile).unwrap();
     let tangential = CundallStrack::new(TangentialStiffness::Constant(300.0), 1.0, 1.0).unwrap();
     let law = Frictional::new(normal, tangential);
-    for steps in [6_283usize, 20_000, 62_832] {
+    for steps in [100usize, 6_283, 20_000, 62_832] {
         let turn = core::f64::consts::TAU / steps as f64;
         // Spring 0.3 along y, normal along z, turning about x: the spring stays tangent and
         // turns with it (far below the Coulomb cap μ k ξ = 1).
