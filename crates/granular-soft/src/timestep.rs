@@ -12,7 +12,7 @@ use crate::law::{ContactForce, Kinematics, PairProperties};
 /// A conservative impact speed for a scene: twice the fastest particle plus the fastest
 /// wall, and at least √(4 |g| a_max) (a fall through one diameter). The engine's own check
 /// uses the speeds of the current state at every list rebuild instead (see
-/// [`SoftError::TimeStepTooLarge`](crate::SoftError::TimeStepTooLarge)).
+/// [`SoftError::TimeStepTooLarge`]).
 #[must_use]
 pub fn default_impact_speed<V: ParryVector, S: Spin>(scene: &Scene<V, S>) -> f64 {
     let p = scene.particles();
@@ -37,7 +37,7 @@ pub fn default_impact_speed<V: ParryVector, S: Spin>(scene: &Scene<V, S>) -> f64
 /// partner and against a wall, at `speed` (`None` if the law has no contact time there,
 /// e.g. Hertz at zero speed). This is the head-on part of the engine's check only: the
 /// engine also checks every spring of every contact (see
-/// [`SoftError::TimeStepTooLarge`](crate::SoftError::TimeStepTooLarge)).
+/// [`SoftError::TimeStepTooLarge`]).
 #[must_use]
 pub fn shortest_contact_time<V: ParryVector, S: Spin, L: ContactForce<V, S>>(
     scene: &Scene<V, S>,
