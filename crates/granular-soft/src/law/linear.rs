@@ -123,6 +123,32 @@ impl LinearSpringDashpot {
         Self::new(m * omega0 * omega0, 2.0 * m * zeta * omega0, variant)
     }
 
+    /// The law of spring constant `k` that gives restitution `e` to a pair of effective mass
+    /// `m*`, exactly, for either variant: γ = 2 ζ √(k m*), with ζ(e) as in
+    /// [`from_restitution`](Self::from_restitution); the contact then lasts π/(ω₀√(1−ζ²))
+    /// (tensile), ω₀ = √(k/m*).
+    ///
+    /// # Errors
+    /// e outside (0, 1], k or m* not positive, or non-finite values.
+    pub fn from_stiffness(
+        stiffness: f64,
+        restitution: f64,
+        effective_mass: f64,
+        variant: LinearVariant,
+    ) -> Result<Self, ParameterError> {
+        let e = super::restitution(restitution)?;
+        let k = params::positive("spring constant k", stiffness)?;
+        let m = params::positive("effective mass m*", effective_mass)?;
+        let zeta = match variant {
+            LinearVariant::Tensile => {
+                let l = e.ln();
+                -l / (PI * PI + l * l).sqrt()
+            }
+            LinearVariant::Clipped => clipped_damping_ratio(e),
+        };
+        Self::new(k, 2.0 * zeta * (k * m).sqrt(), variant)
+    }
+
     /// Spring constant k.
     #[must_use]
     pub fn stiffness(&self) -> f64 {
@@ -299,6 +325,24 @@ mod tests {
                 assert!((law.collision_time(0.7).unwrap() - 2e-3).abs() < 1e-13);
             }
         }
+    }
+
+    #[test]
+    fn stiffness_and_restitution_give_the_tensile_formulas() {
+        // k = 1e4, m* = 0.25, e = 0.3: ω₀ = 200, ζ = −ln e/√(π² + ln² e),
+        // t_c = π/(ω₀ √(1 − ζ²)) (REFERENCES §3).
+        let zeta = tensile_zeta(0.3);
+        let law =
+            LinearSpringDashpot::from_stiffness(1e4, 0.3, 0.25, LinearVariant::Tensile).unwrap();
+        assert!((law.restitution(0.25).unwrap() - 0.3).abs() < 1e-12);
+        let tc = PI / (200.0 * (1.0 - zeta * zeta).sqrt());
+        assert!((law.collision_time(0.25).unwrap() - tc).abs() < 1e-14);
+        let clipped =
+            LinearSpringDashpot::from_stiffness(1e4, 0.3, 0.25, LinearVariant::Clipped).unwrap();
+        assert!((clipped.restitution(0.25).unwrap() - 0.3).abs() < 1e-10);
+        assert!(
+            LinearSpringDashpot::from_stiffness(0.0, 0.3, 1.0, LinearVariant::Clipped).is_err()
+        );
     }
 
     #[test]

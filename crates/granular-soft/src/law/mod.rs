@@ -4,21 +4,28 @@
 //! - [`LinearSpringDashpot`]: F = −k x − γ ẋ, with a tensile tail or clipped at zero;
 //! - [`Hertz`]: F = A ξ^{3/2}, A = (4/3) E* √R*;
 //! - [`HertzKuwabaraKono`]: F = A ξ^{3/2} + B √ξ ξ̇ (clipped at zero);
+//! - [`DampedHertz`]: Hertz with the dashpot of Tsuji et al. that gives a chosen restitution;
 //! - [`Frictional`]: any normal law plus the [`CundallStrack`] tangential spring with a
 //!   Coulomb cap (μ_s sticking, μ_d sliding);
 //! - [`RollingResistance`]: any law of spinning bodies plus a rolling-resistance torque
-//!   (the constant directional torque, "type A" of Ai et al. 2011).
+//!   (the constant directional torque, "type A" of Ai et al. 2011);
+//! - constructors from a pair's material properties ([`PairMaterial`](granular_scene::PairMaterial)):
+//!   [`Frictional::hertz_mindlin`], [`Frictional::kuwabara_kono_mindlin`],
+//!   [`CundallStrack::mindlin`], [`HertzKuwabaraKono::from_pair`], [`DampedHertz::from_pair`].
 //!
 //! Normal laws are history-free (`History = ()`): a frictionless scene stores nothing per
 //! contact. Only [`Frictional`] stores a [`TangentialHistory`], and it needs rotating
 //! particles ([`Spinning`](granular_core::Spinning)), so the compiler rejects a frictional
 //! law on a spinless scene.
 
+mod damped_hertz;
 mod hertz;
 mod linear;
+mod materials;
 mod rolling;
 mod tangential;
 
+pub use damped_hertz::DampedHertz;
 pub use hertz::{
     HERTZ_TIME_FACTOR, Hertz, HertzKuwabaraKono, viscoelastic_restitution,
     viscoelastic_restitution_series,
