@@ -234,10 +234,12 @@ impl<V: ParryVector, S: Spin> SceneBuilder<V, S> {
             particles.push(*init, m.density())?;
         }
         for (w, wall) in self.walls.iter().enumerate() {
-            if usize::from(wall.material) >= materials.len() {
+            if let Some(material) = wall.material
+                && usize::from(material) >= materials.len()
+            {
                 return Err(SceneError::UnknownWallMaterial {
                     wall: w,
-                    material: usize::from(wall.material),
+                    material: usize::from(material),
                     count: materials.len(),
                 });
             }

@@ -33,20 +33,21 @@ pub struct Contact<V: Vector> {
 }
 
 /// The contacts of the list at the current state: every pair that touches (exactly touching
-/// counts), except pairs of two immovable bodies, with the force `law` gives at the current
+/// counts), except pairs of two immovable bodies, with the force `law(i, j)` (the law of the
+/// pair) gives at the current
 /// positions and velocities and the pair's stored history, advancing nothing (dt = 0).
 /// `user` maps the engine's indices to the scene's.
-pub(crate) fn contacts<V, S, L>(
+pub(crate) fn contacts<'l, V, S, L>(
     c: &Columns<'_, V, S>,
     list: &VerletList<V, L::History>,
-    law: &L,
+    law: impl Fn(usize, usize) -> &'l L,
     sheared: bool,
     user: impl Fn(usize) -> usize,
 ) -> Vec<Contact<V>>
 where
     V: Vector,
     S: Spin,
-    L: ContactForce<V, S>,
+    L: ContactForce<V, S> + 'l,
 {
     let mut found = Vec::new();
     let n = c.x.len();
@@ -69,6 +70,7 @@ where
             effective_radius: ri * rj / reach,
         };
         let mut history = list.history(p);
+        let law = law(i, j);
         let (normal, overlap, response) = if r2 > 0.0 {
             let r = r2.sqrt();
             let normal = branch / r;

@@ -1,14 +1,18 @@
 //! The soft-potential engine: contact forces on a Verlet list, integrated with a fixed step.
 
+use granular_core::ParameterError;
 use granular_core::{Spin, params};
 use granular_scene::wall::ParryVector;
-use granular_scene::{BackwardsInTime, Boundaries, Engine, Scene};
+use granular_scene::{
+    BackwardsInTime, Boundaries, Engine, MaterialId, PairMaterial, PairTable, Scene,
+};
 
 use crate::contacts::{self, Contact};
 use crate::error::SoftError;
 use crate::integrator::{Integrator, State, VelocityVerlet};
 use crate::law::{ContactForce, PairProperties};
 use crate::neighbour::VerletList;
+use crate::pair_laws::{MaterialLaws, WallLaws, common_material};
 use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
 use crate::reorder;
 use crate::timestep;
@@ -42,6 +46,9 @@ pub struct SoftEngineBuilder<V: ParryVector, S: Spin, L: ContactForce<V, S>, I> 
     scene: Scene<V, S>,
     law: L,
     wall_law: Option<L>,
+    // Per material pair, for engines built from the scene's materials.
+    materials: Option<MaterialLaws<L>>,
+    own_material_walls: bool,
     integrator: I,
     dt: f64,
     skin: Option<f64>,
@@ -54,12 +61,53 @@ pub struct SoftEngineBuilder<V: ParryVector, S: Spin, L: ContactForce<V, S>, I> 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     SoftEngineBuilder<V, S, L, I>
 {
-    /// The law for particle–wall contacts (default: the particle–particle law, with the
-    /// wall as a body of infinite mass and radius).
+    /// One law for every particle–wall contact, the wall a body of infinite mass and radius
+    /// (default for [`SoftEngine::builder`]: its one law; for
+    /// [`SoftEngine::from_materials`]: the law of each particle's and wall's materials).
     #[must_use]
     pub fn wall_law(mut self, law: L) -> Self {
         self.wall_law = Some(law);
         self
+    }
+
+    /// Every wall contact takes the law of the particle's own material pair (a, a), the wall
+    /// a body of infinite mass and radius: walls of the particles' own material, whatever the
+    /// scene says of them. Only for [`SoftEngine::from_materials`] (a one-law engine does
+    /// this already).
+    #[must_use]
+    pub fn walls_of_particle_material(mut self) -> Self {
+        self.own_material_walls = true;
+        self
+    }
+
+    /// Replaces the law of particle materials (a, b) and (b, a), where a measured pair value
+    /// overrides the mixing rule.
+    ///
+    /// # Errors
+    /// An id outside the scene's materials, or an engine not built from materials.
+    pub fn pair_law(mut self, a: MaterialId, b: MaterialId, law: L) -> Result<Self, SoftError> {
+        let tables = self.materials.as_mut().ok_or_else(not_from_materials)?;
+        tables.particles.set_pair(a, b, law)?;
+        Ok(self)
+    }
+
+    /// Replaces the law of a particle of material `p` against a wall of material `wall`
+    /// (`None`: a rigid wall).
+    ///
+    /// # Errors
+    /// An id outside the scene's materials, or an engine not built from materials.
+    pub fn wall_pair_law(
+        mut self,
+        p: MaterialId,
+        wall: Option<MaterialId>,
+        law: L,
+    ) -> Result<Self, SoftError> {
+        let tables = self.materials.as_mut().ok_or_else(not_from_materials)?;
+        match wall {
+            None => tables.rigid.set_ordered(p, 0, law)?,
+            Some(w) => tables.named.set_ordered(p, w, law)?,
+        }
+        Ok(self)
     }
 
     /// The integrator (default [`VelocityVerlet`]).
@@ -72,6 +120,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             scene: self.scene,
             law: self.law,
             wall_law: self.wall_law,
+            materials: self.materials,
+            own_material_walls: self.own_material_walls,
             integrator,
             dt: self.dt,
             skin: self.skin,
@@ -128,6 +178,33 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         self
     }
 
+    /// The laws of the engine: one for all particle pairs when the particles share a
+    /// material (or the engine has one law), the table otherwise; the wall laws.
+    fn resolve_laws(&self) -> Laws<L> {
+        let Some(tables) = &self.materials else {
+            let walls = WallLaws::Single(self.wall_law.clone().unwrap_or_else(|| self.law.clone()));
+            return Laws {
+                law: self.law.clone(),
+                mixed: None,
+                material: Vec::new(),
+                walls,
+            };
+        };
+        let ids = self.scene.particles().materials();
+        let common = common_material(ids);
+        let (a, b) = common.map_or((0, 0), |m| (m, m));
+        let walls = match &self.wall_law {
+            Some(law) => WallLaws::Single(law.clone()),
+            None => tables.wall_laws(self.scene.walls(), self.own_material_walls),
+        };
+        Laws {
+            law: tables.particles.get(a, b).clone(),
+            mixed: common.is_none().then(|| tables.particles.clone()),
+            material: ids.to_vec(),
+            walls,
+        }
+    }
+
     /// Validates and starts the engine: builds the neighbour list and evaluates the forces
     /// of the initial state.
     ///
@@ -161,12 +238,12 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             }
             .into());
         }
-        let wall_law = self.wall_law.unwrap_or_else(|| self.law.clone());
+        let laws = self.resolve_laws();
         let speed = match self.impact_speed {
             Some(v) => params::positive("impact speed", v)?,
             None => timestep::default_impact_speed(&self.scene),
         };
-        if let Some(tc) = timestep::shortest_contact_time(&self.scene, &self.law, &wall_law, speed)
+        if let Some(tc) = laws.shortest_contact_time(&self.scene, speed)
             && dt > tc / 5.0
         {
             return Err(SoftError::TimeStepTooLarge {
@@ -195,8 +272,10 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             gravity: self.scene.gravity(),
             boundaries: *self.scene.boundaries(),
             scene: self.scene,
-            law: self.law,
-            wall_law,
+            law: laws.law,
+            mixed: laws.mixed,
+            material: laws.material,
+            wall_laws: laws.walls,
             integrator: self.integrator,
             dt,
             time: 0.0,
@@ -240,8 +319,13 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
 #[derive(Debug, Clone)]
 pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = VelocityVerlet<V, S>> {
     scene: Scene<V, S>,
+    // The particle–particle law when one serves every pair (the particles share a material).
     law: L,
-    wall_law: L,
+    // The law per material pair when the particles are a mixture.
+    mixed: Option<PairTable<L>>,
+    // The material of each particle (internal order; empty for a one-law engine).
+    material: Vec<MaterialId>,
+    wall_laws: WallLaws<L>,
     integrator: I,
     dt: f64,
     time: f64,
@@ -289,7 +373,11 @@ enum Rebuild {
 }
 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, VelocityVerlet<V, S>> {
-    /// A builder for `scene` with contact law `law` and time step `dt`.
+    /// A builder for `scene` with one contact law `law` for every contact and time step
+    /// `dt`: particle–particle, and particle–wall with the wall a body of infinite mass and
+    /// radius (the particles' own law at the walls; [`SoftEngineBuilder::wall_law`] sets
+    /// another). The scene's materials are not read: for laws from them, per material pair
+    /// and with rigid or named walls, see [`SoftEngine::from_materials`].
     #[must_use]
     pub fn builder(
         scene: Scene<V, S>,
@@ -300,6 +388,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
             scene,
             law,
             wall_law: None,
+            materials: None,
+            own_material_walls: false,
             integrator: VelocityVerlet::new(),
             dt,
             skin: None,
@@ -309,6 +399,100 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
             spatial_order: true,
         }
     }
+
+    /// A builder whose laws come from the scene's materials: `rule` turns the properties of
+    /// each material pair ([`PairMaterial`]: E*, G*, e, μ_s, μ_d by the mixing rules of
+    /// [`Material::pair`](granular_scene::Material::pair)) into its law, for every pair of
+    /// particle materials and for every particle material against each wall: a rigid wall
+    /// ([`Material::against_rigid`](granular_scene::Material::against_rigid)) or one of a
+    /// named material. [`SoftEngineBuilder::pair_law`] and
+    /// [`SoftEngineBuilder::wall_pair_law`] override single pairs.
+    ///
+    /// Particles of one material run on one law, as fast as [`SoftEngine::builder`]; a
+    /// mixture reads the law of each contact from the table.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use granular_core::Spinning;
+    /// use granular_scene::{Material, ParticleInit, Scene, wall::{Plane, SceneWall}};
+    /// use granular_soft::{SoftEngine, law::{DampedHertz, Frictional}};
+    ///
+    /// let glass = Material::new(2500.0, 63e9, 0.23, 0.9)?.with_friction(0.4, 0.4)?;
+    /// let rubber = Material::new(1100.0, 0.01e9, 0.49, 0.5)?.with_friction(0.9, 0.9)?;
+    /// let scene = Scene::<DVec3, Spinning>::builder()
+    ///     .material(glass)
+    ///     .material(rubber)
+    ///     .wall(SceneWall::new(Plane::new(DVec3::ZERO, DVec3::Z)?)) // rigid
+    ///     .particle(ParticleInit::new(DVec3::new(0.0, 0.0, 0.01), 0.002))
+    ///     .particle(ParticleInit::new(DVec3::new(0.0, 0.0, 0.02), 0.002).material(1))
+    ///     .build()?;
+    /// let engine = SoftEngine::from_materials(scene, 1e-7, Frictional::hertz_mindlin)?.build()?;
+    /// # let _ = engine;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// The first error `rule` returns.
+    pub fn from_materials(
+        scene: Scene<V, S>,
+        dt: f64,
+        rule: impl FnMut(&PairMaterial) -> Result<L, ParameterError>,
+    ) -> Result<SoftEngineBuilder<V, S, L, VelocityVerlet<V, S>>, SoftError> {
+        let tables = MaterialLaws::new(scene.materials(), rule)?;
+        let mut builder = Self::builder(scene, tables.particles.get(0, 0).clone(), dt);
+        builder.materials = Some(tables);
+        Ok(builder)
+    }
+}
+
+/// The laws an engine runs on, resolved at build.
+struct Laws<L> {
+    law: L,
+    mixed: Option<PairTable<L>>,
+    material: Vec<MaterialId>,
+    walls: WallLaws<L>,
+}
+
+impl<L> Laws<L> {
+    /// The shortest contact time of any particle with an equal partner under each law its
+    /// material meets, and with each wall.
+    fn shortest_contact_time<V: ParryVector, S: Spin>(
+        &self,
+        scene: &Scene<V, S>,
+        speed: f64,
+    ) -> Option<f64>
+    where
+        L: ContactForce<V, S>,
+    {
+        let walls = scene.walls().len();
+        let mut used = vec![false; scene.materials().len()];
+        for &m in &self.material {
+            used[usize::from(m)] = true;
+        }
+        timestep::shortest_contact_time_by(scene, speed, |i, consider| {
+            let a = self.material.get(i).copied().unwrap_or(0);
+            match &self.mixed {
+                Some(table) => {
+                    // Only materials the scene's particles have: the others never touch, and
+                    // a stiffer unused law would only tighten the check.
+                    for (b, _) in used.iter().enumerate().filter(|(_, u)| **u) {
+                        consider(table.get(a, b as MaterialId), false);
+                    }
+                }
+                None => consider(&self.law, false),
+            }
+            for w in 0..walls {
+                consider(self.walls.get(w, a), true);
+            }
+        })
+    }
+}
+
+fn not_from_materials() -> SoftError {
+    ParameterError::Inconsistent {
+        what: "per-pair laws need an engine built with SoftEngine::from_materials".to_string(),
+    }
+    .into()
 }
 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEngine<V, S, L, I> {
@@ -348,7 +532,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         self.list.near.builds()
     }
 
-    /// The particle–particle law.
+    /// The particle–particle law of the particles' common material (of material pair (0, 0)
+    /// for a mixture, whose laws differ per pair).
     #[must_use]
     pub fn law(&self) -> &L {
         &self.law
@@ -380,6 +565,21 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         } else {
             &self.user_torque
         }
+    }
+
+    /// The law of the pair of internal particles `i`, `j`.
+    #[inline]
+    fn pair_law(&self, i: usize, j: usize) -> &L {
+        match &self.mixed {
+            Some(table) => table.get(self.material[i], self.material[j]),
+            None => &self.law,
+        }
+    }
+
+    /// The material of internal particle `i` (0 for a one-law engine, which reads none).
+    #[inline]
+    fn material_of(&self, i: usize) -> MaterialId {
+        self.material.get(i).copied().unwrap_or(0)
     }
 
     /// The scene's index of internal particle `k`.
@@ -429,11 +629,12 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             radius: &self.radius[..n],
             inv_mass: &self.inv_mass[..n],
             uniform: self.uniform,
+            material: &self.material,
         };
         contacts::contacts(
             &columns,
             &self.list,
-            &self.law,
+            |i, j| self.pair_law(i, j),
             self.boundaries.lees_edwards.is_some(),
             |k| self.user_index(k),
         )
@@ -458,19 +659,20 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                             / (self.radius[i] + self.radius[j]),
                     };
                     e += self
-                        .law
+                        .pair_law(i, j)
                         .elastic_energy(overlap, &pair, &self.list.history(p));
                 }
             }
         }
-        for (k, (s, _)) in self.surfaces.iter().enumerate() {
+        for (k, (s, wall)) in self.surfaces.iter().enumerate() {
             for q in self.wall_lists.start[k] as usize..self.wall_lists.start[k + 1] as usize {
                 let i = self.wall_lists.particle[q] as usize;
                 let c = s.contact(self.x[i], self.radius[i], self.time);
                 if c.gap < 0.0 && self.inv_mass[i] > 0.0 {
                     let pair = PairProperties::wall(1.0 / self.inv_mass[i], self.radius[i]);
                     e += self
-                        .wall_law
+                        .wall_laws
+                        .get(*wall, self.material_of(i))
                         .elastic_energy(-c.gap, &pair, &self.wall_lists.history[q]);
                 }
             }
@@ -548,6 +750,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         reorder::permute(&mut self.radius, p);
         reorder::permute(&mut self.inv_mass, p);
         reorder::permute(&mut self.inv_inertia, p);
+        reorder::permute(&mut self.material, p);
         reorder::permute(&mut self.force, p);
         reorder::permute(&mut self.torque, p);
         reorder::permute(&mut self.prev_force, p);
@@ -630,18 +833,26 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
         let mut worst = Worst::default();
         let uniform = self.uniform.is_some();
-        let contacts = match (self.boundaries.lees_edwards.is_some(), uniform) {
-            (true, false) => self.pair_forces::<true, true, false>(&mut worst, dt),
-            (true, true) => self.pair_forces::<true, true, true>(&mut worst, dt),
-            (false, _) if !self.boundaries.any_periodic() => {
-                if uniform {
-                    self.pair_forces::<false, false, true>(&mut worst, dt)
-                } else {
-                    self.pair_forces::<false, false, false>(&mut worst, dt)
-                }
+        let sheared = self.boundaries.lees_edwards.is_some();
+        let periodic = self.boundaries.any_periodic();
+        let contacts = match (periodic, sheared, uniform, self.mixed.is_some()) {
+            (_, _, _, true) if sheared => {
+                self.pair_forces::<true, true, false, true>(&mut worst, dt)
             }
-            (false, false) => self.pair_forces::<true, false, false>(&mut worst, dt),
-            (false, true) => self.pair_forces::<true, false, true>(&mut worst, dt),
+            (true, _, _, true) => self.pair_forces::<true, false, false, true>(&mut worst, dt),
+            (false, _, _, true) => self.pair_forces::<false, false, false, true>(&mut worst, dt),
+            (_, true, false, _) => self.pair_forces::<true, true, false, false>(&mut worst, dt),
+            (_, true, true, _) => self.pair_forces::<true, true, true, false>(&mut worst, dt),
+            (false, false, true, _) => {
+                self.pair_forces::<false, false, true, false>(&mut worst, dt)
+            }
+            (false, false, false, _) => {
+                self.pair_forces::<false, false, false, false>(&mut worst, dt)
+            }
+            (true, false, false, _) => {
+                self.pair_forces::<true, false, false, false>(&mut worst, dt)
+            }
+            (true, false, true, _) => self.pair_forces::<true, false, true, false>(&mut worst, dt),
         };
         let wall_contacts = if self.surfaces.is_empty() {
             0
@@ -674,7 +885,12 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
 
     /// The hot loop: the particle–particle forces (see [`pairs`](crate::pairs)).
     #[inline(never)]
-    fn pair_forces<const PERIODIC: bool, const SHEARED: bool, const UNIFORM: bool>(
+    fn pair_forces<
+        const PERIODIC: bool,
+        const SHEARED: bool,
+        const UNIFORM: bool,
+        const MIXED: bool,
+    >(
         &mut self,
         worst: &mut Worst,
         dt: f64,
@@ -687,17 +903,19 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             radius: &self.radius[..n],
             inv_mass: &self.inv_mass[..n],
             uniform: self.uniform,
+            material: &self.material,
         };
         let mut sums = Sums {
             force: &mut self.force[..n],
             torque: &mut self.torque[..n],
         };
-        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED, UNIFORM>(
+        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED, UNIFORM, MIXED>(
             &columns,
             &mut sums,
             &mut self.list,
             &mut self.batch,
             &self.law,
+            self.mixed.as_ref(),
             worst,
             dt,
         )
@@ -742,7 +960,10 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                     // Walls translate but do not spin.
                     kin.relative_spin = S::omega::<V>(self.w[i]);
                 }
-                let resp = self.wall_law.force(&kin, &mut lists.history[q], dt);
+                let law = self
+                    .wall_laws
+                    .get(*wall, self.material.get(i).copied().unwrap_or(0));
+                let resp = law.force(&kin, &mut lists.history[q], dt);
                 self.force[i] += n * resp.normal + resp.tangential;
                 if L::TANGENTIAL && S::ROTATES {
                     let nf = n.cross(resp.tangential);

@@ -1,7 +1,7 @@
 //! What can go wrong in a soft-potential simulation.
 
 use granular_core::ParameterError;
-use granular_scene::{BackwardsInTime, SceneError};
+use granular_scene::{BackwardsInTime, SceneError, UnknownPair};
 use thiserror::Error;
 
 /// Errors of granular-soft. Every message names the offending value.
@@ -11,6 +11,9 @@ pub enum SoftError {
     /// A parameter failed validation (k ≤ 0, γ < 0, e outside (0, 1], μ_d > μ_s, NaN…).
     #[error(transparent)]
     Parameter(#[from] ParameterError),
+    /// A per-pair law names a material pair the scene does not have.
+    #[error(transparent)]
+    UnknownPair(#[from] UnknownPair),
     /// The scene is unusable (wraps a scene error).
     #[error(transparent)]
     Scene(#[from] SceneError),

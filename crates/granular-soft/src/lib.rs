@@ -50,6 +50,7 @@ pub mod integrator;
 pub mod law;
 mod near;
 mod neighbour;
+mod pair_laws;
 mod pairs;
 mod reorder;
 pub mod timestep;

@@ -15,6 +15,7 @@
 //! pass loaded are still in cache for the second.
 
 use granular_core::{Spin, Vector};
+use granular_scene::{MaterialId, PairTable};
 
 use crate::law::{ContactForce, Kinematics, PairProperties};
 use crate::near::NearPair;
@@ -49,6 +50,9 @@ pub(crate) struct Columns<'a, V: Vector, S: Spin> {
     pub(crate) inv_mass: &'a [f64],
     /// The radius and inverse mass every particle has, when they are all alike.
     pub(crate) uniform: Option<(f64, f64)>,
+    /// The material of each particle (of the same length as the others when the particles
+    /// are a mixture, else empty).
+    pub(crate) material: &'a [MaterialId],
 }
 
 /// The columns the contact forces add into.
@@ -64,14 +68,25 @@ pub(crate) struct Sums<'a, V: Vector, S: Spin> {
 /// `PERIODIC`: pairs may meet through a periodic image (their separation is shifted);
 /// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too;
 /// `UNIFORM`: every particle has the radius and inverse mass of `c.uniform` (a monodisperse
-/// bed), so no contact loads them. `batch` is scratch space.
+/// bed), so no contact loads them; `MIXED`: the particles are a mixture of materials and
+/// each contact takes its law from `laws` (else every contact takes `law`). `batch` is
+/// scratch space.
 #[allow(clippy::too_many_arguments)]
-pub(crate) fn pair_forces<V, S, L, const PERIODIC: bool, const SHEARED: bool, const UNIFORM: bool>(
+pub(crate) fn pair_forces<
+    V,
+    S,
+    L,
+    const PERIODIC: bool,
+    const SHEARED: bool,
+    const UNIFORM: bool,
+    const MIXED: bool,
+>(
     c: &Columns<'_, V, S>,
     sums: &mut Sums<'_, V, S>,
     list: &mut VerletList<V, L::History>,
     batch: &mut Vec<Touch<V>>,
     law: &L,
+    laws: Option<&PairTable<L>>,
     worst: &mut Worst,
     dt: f64,
 ) -> usize
@@ -150,7 +165,7 @@ where
             };
             k += usize::from(touching);
         }
-        contacts += touching_forces::<V, S, L, SHEARED, UNIFORM>(
+        contacts += touching_forces::<V, S, L, SHEARED, UNIFORM, MIXED>(
             &batch[..k],
             c,
             sums,
@@ -158,6 +173,7 @@ where
             image,
             velocity_shift,
             law,
+            laws,
             worst,
             &mut deepest,
             dt,
@@ -176,6 +192,7 @@ fn touching_forces<
     L: ContactForce<V, S>,
     const SHEARED: bool,
     const UNIFORM: bool,
+    const MIXED: bool,
 >(
     batch: &[Touch<V>],
     c: &Columns<'_, V, S>,
@@ -184,6 +201,7 @@ fn touching_forces<
     image: &[u8],
     velocity_shift: &[V; IMAGES],
     law: &L,
+    laws: Option<&PairTable<L>>,
     worst: &mut Worst,
     deepest: &mut f64,
     dt: f64,
@@ -194,6 +212,8 @@ fn touching_forces<
     let (v, w, radius, inv_mass) = (&c.v[..n], &c.w[..n], &c.radius[..n], &c.inv_mass[..n]);
     let (force, torque) = (&mut sums.force[..n], &mut sums.torque[..n]);
     let (a, inv_m) = c.uniform.unwrap_or_default();
+    // A mixture has a material per particle; the one-law path reads none.
+    let material = if MIXED { &c.material[..n] } else { &[] };
     let mut contacts = 0;
     for t in batch {
         let (i, j, entry) = (t.i as usize, t.j as usize, t.entry as usize);
@@ -222,6 +242,10 @@ fn touching_forces<
             inv_m + inv_m
         } else {
             inv_mass[i] + inv_mass[j]
+        };
+        let law = match laws {
+            Some(table) if MIXED => table.get(material[i], material[j]),
+            _ => law,
         };
         // Rare: an immovable pair (Σ 1/m = 0) or coinciding centres (r = 0).
         if sum * r2 <= 0.0 {

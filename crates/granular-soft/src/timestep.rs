@@ -62,6 +62,40 @@ pub fn shortest_contact_time<V: ParryVector, S: Spin, L: ContactForce<V, S>>(
     best
 }
 
+/// Shortest head-on contact time over the particles of the scene at `speed`: `laws(i,
+/// consider)` calls `consider(law, against_wall)` for every law particle `i` may meet, and
+/// each is judged with an equal partner (or a wall).
+pub(crate) fn shortest_contact_time_by<V, S, L>(
+    scene: &Scene<V, S>,
+    speed: f64,
+    mut laws: impl FnMut(usize, &mut dyn FnMut(&L, bool)),
+) -> Option<f64>
+where
+    V: ParryVector,
+    S: Spin,
+    L: ContactForce<V, S>,
+{
+    let p = scene.particles();
+    let mut best: Option<f64> = None;
+    for (i, (&im, &r)) in p.inv_masses().iter().zip(p.radii()).enumerate() {
+        if im <= 0.0 {
+            continue;
+        }
+        let m = 1.0 / im;
+        laws(i, &mut |law: &L, wall: bool| {
+            let pair = if wall {
+                PairProperties::wall(m, r)
+            } else {
+                PairProperties::new(m, r, m, r)
+            };
+            if let Some(t) = law.contact_time(&pair, speed) {
+                best = Some(best.map_or(t, |b| b.min(t)));
+            }
+        });
+    }
+    best
+}
+
 /// Restitution and contact time of a simulated head-on collision.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CollisionOutcome {

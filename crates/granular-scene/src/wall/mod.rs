@@ -69,24 +69,26 @@ pub enum WallKind<V: ParryVector> {
 pub struct SceneWall<V: ParryVector> {
     /// Geometry and motion.
     pub kind: WallKind<V>,
-    /// Material (index into the scene's material table).
-    pub material: MaterialId,
+    /// Material (index into the scene's material table); `None` for a rigid wall (E → ∞),
+    /// against which a particle's contact has the properties of
+    /// [`Material::against_rigid`](crate::Material::against_rigid).
+    pub material: Option<MaterialId>,
 }
 
 impl<V: ParryVector> SceneWall<V> {
-    /// A wall of material 0.
+    /// A rigid wall (E → ∞).
     #[must_use]
     pub fn new(kind: impl Into<WallKind<V>>) -> Self {
         Self {
             kind: kind.into(),
-            material: 0,
+            material: None,
         }
     }
 
-    /// Made of this material.
+    /// Made of this material of the scene (no longer rigid).
     #[must_use]
     pub fn material(mut self, material: MaterialId) -> Self {
-        self.material = material;
+        self.material = Some(material);
         self
     }
 }

@@ -2,6 +2,7 @@
 //! physics or the property it checks.
 
 mod bad_input;
+mod binary_mixture;
 mod chung_ooi;
 mod collision_invariants;
 mod contact_stress;
