@@ -839,17 +839,13 @@ fn measure(o: &Options, material_rate: f64) -> Result<Measurement, Box<dyn Error
             shear(o, &cell, scene, law, probe, dt, e)
         }
         Law::Hertz => {
-            let (normal, v) = hertz_material(o, material_rate)?;
-            let young = normal.elastic().effective_young();
+            let (law, v) = hertz_mindlin(o, material_rate)?;
             let e = range(
                 &mut probe
                     .types
                     .iter()
-                    .map(|t| viscoelastic_restitution(normal.dissipation(&pair(t), v))),
+                    .map(|t| viscoelastic_restitution(law.normal.dissipation(&pair(t), v))),
             );
-            // Mindlin for like materials with ν = 1/4: G* = E* (1 − ν)/(2 − ν).
-            let kt = TangentialStiffness::Mindlin(young * 0.75 / 1.75);
-            let law = Frictional::new(normal, CundallStrack::new(kt, o.friction, o.friction)?);
             shear(o, &cell, scene, law, probe, dt, e)
         }
     }
@@ -872,6 +868,24 @@ fn hertz_material(
         HertzKuwabaraKono::fitted(young, &pair, o.restitution, v)?,
         v,
     ))
+}
+
+/// Poisson's ratio of the grains of the Hertz runs.
+const POISSON: f64 = 0.25;
+
+/// The Hertz–Kuwabara–Kono law of [`hertz_material`] with Mindlin's tangential spring, from
+/// the grain material whose like pair has that E* (E = 2(1 − ν²) E*, ν = [`POISSON`]) and
+/// Coulomb coefficient μ: its G* is the mixing rule's, E (1 − ν)/(2(2 − ν)) for like grains.
+fn hertz_mindlin(
+    o: &Options,
+    material_rate: f64,
+) -> Result<(Frictional<HertzKuwabaraKono>, f64), Box<dyn Error>> {
+    let (normal, v) = hertz_material(o, material_rate)?;
+    let young = 2.0 * (1.0 - POISSON * POISSON) * normal.elastic().effective_young();
+    // The density is not read: the scene's masses are given.
+    let grain = Material::new(1.0, young, POISSON, 1.0)?.with_friction(o.friction, o.friction)?;
+    let law = Frictional::kuwabara_kono_mindlin(&grain.pair(&grain), normal.dissipative_time())?;
+    Ok((law, v))
 }
 
 /// Shears `scene` with `law`: the transient, then the samples, then the statistics.
@@ -1195,6 +1209,20 @@ fn write_outputs(out: &Path, o: &Options, m: &Measurement) -> Result<Vec<PathBuf
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn mindlin_stiffness_is_the_like_grain_value() {
+        // For like grains k_t/k_n = 8 G* √(R*ξ) / (2 E* √(R*ξ)) = 2(1 − ν)/(2 − ν)
+        // (Mindlin 1949), 6/7 at ν = 1/4; the law once used G* = E*(1 − ν)/(2 − ν), twice this.
+        let o = Options::default();
+        let (law, _) = hertz_mindlin(&o, o.shear_rate).unwrap();
+        let pair = PairProperties::new(1.0, SMALL, 1.0, SMALL);
+        let xi = 1e-3 * SMALL;
+        let kn = 2.0 * law.normal.elastic().effective_young() * (pair.effective_radius * xi).sqrt();
+        let ratio = law.tangential.stiffness_at(xi, &pair) / kn;
+        assert!((ratio - 6.0 / 7.0).abs() < 1e-12, "{ratio}");
+        assert!((law.tangential.mu_static() - o.friction).abs() < 1e-15);
+    }
 
     #[test]
     fn bin_fluctuations_exclude_the_mean_shear_across_the_bin() {
