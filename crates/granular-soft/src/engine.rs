@@ -16,6 +16,7 @@ use crate::pair_laws::{MaterialLaws, WallLaws, common_material};
 use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
 use crate::reorder;
 use crate::timestep;
+use crate::wall_load::WallLoad;
 use crate::walls::{Surface, WallLists, surfaces};
 
 /// Default largest overlap, as a fraction of the smaller radius, before a run stops with
@@ -269,6 +270,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             list: VerletList::new(skin, near_skin),
             surfaces: surfaces(self.scene.walls()),
             wall_lists: WallLists::new(),
+            wall_loads: vec![WallLoad::default(); self.scene.walls().len()],
             gravity: self.scene.gravity(),
             boundaries: *self.scene.boundaries(),
             scene: self.scene,
@@ -347,6 +349,8 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     list: VerletList<V, L::History>,
     surfaces: Vec<(Surface<V>, usize)>,
     wall_lists: WallLists<V, L::History>,
+    // Per scene wall, at the last evaluation.
+    wall_loads: Vec<WallLoad<V>>,
     gravity: Option<V>,
     boundaries: Boundaries<V>,
     last: SoftStats,
@@ -537,6 +541,32 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     #[must_use]
     pub fn law(&self) -> &L {
         &self.law
+    }
+
+    /// The force and torque the particles exert on each scene wall at the last evaluation
+    /// (in the scene's order of walls; see [`WallLoad`]).
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use granular_scene::{Engine, Mass, ParticleInit, Scene, wall::{Plane, SceneWall}};
+    /// use granular_soft::{SoftEngine, law::{LinearSpringDashpot, LinearVariant}};
+    ///
+    /// // A sphere of mass 2 pressed 0.01 into a floor of stiffness 1000: the floor feels 10 down.
+    /// let scene = Scene::<DVec3>::builder()
+    ///     .wall(SceneWall::new(Plane::new(DVec3::ZERO, DVec3::Z)?))
+    ///     .particle(ParticleInit::new(DVec3::new(1.0, 0.0, 0.49), 0.5).mass(Mass::Given(2.0)))
+    ///     .build()?;
+    /// let law = LinearSpringDashpot::new(1000.0, 0.0, LinearVariant::Tensile)?;
+    /// let engine = SoftEngine::builder(scene, law, 1e-4).build()?;
+    /// let floor = engine.wall_loads()[0];
+    /// assert!((floor.force - DVec3::new(0.0, 0.0, -10.0)).length() < 1e-9);
+    /// // Applied at (1, 0, 0): torque (1, 0, 0) × (0, 0, −10) = (0, 10, 0) about the origin.
+    /// assert!((floor.torque - DVec3::new(0.0, 10.0, 0.0)).length() < 1e-9);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn wall_loads(&self) -> &[WallLoad<V>] {
+        &self.wall_loads
     }
 
     /// Statistics of the last step.
@@ -924,7 +954,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     fn wall_forces(&mut self, t: f64, worst: &mut Worst, dt: f64) -> usize {
         let has_history = core::mem::size_of::<L::History>() > 0;
         let mut contacts = 0;
+        self.wall_loads.fill(WallLoad::default());
         for (k, (surface, wall)) in self.surfaces.iter().enumerate() {
+            let load = &mut self.wall_loads[*wall];
             let lists = &mut self.wall_lists;
             for q in lists.start[k] as usize..lists.start[k + 1] as usize {
                 let i = lists.particle[q] as usize;
@@ -964,7 +996,15 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                     .wall_laws
                     .get(*wall, self.material.get(i).copied().unwrap_or(0));
                 let resp = law.force(&kin, &mut lists.history[q], dt);
-                self.force[i] += n * resp.normal + resp.tangential;
+                let f = n * resp.normal + resp.tangential;
+                self.force[i] += f;
+                // The wall feels −f at the contact point (and the opposite rolling torque).
+                load.force -= f;
+                load.torque -= c.point.cross(f);
+                load.contacts += 1;
+                if L::ROLLING {
+                    load.torque -= resp.rolling_torque;
+                }
                 if L::TANGENTIAL && S::ROTATES {
                     let nf = n.cross(resp.tangential);
                     self.torque[i] = S::store_omega::<V>(S::omega::<V>(self.torque[i]) - nf * ri);

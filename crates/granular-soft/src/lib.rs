@@ -54,6 +54,7 @@ mod pair_laws;
 mod pairs;
 mod reorder;
 pub mod timestep;
+mod wall_load;
 mod walls;
 
 pub use contacts::Contact;
@@ -63,3 +64,4 @@ pub use engine::{
 pub use error::SoftError;
 pub use integrator::{Gear5, Integrator, State, SymplecticEuler, VelocityVerlet};
 pub use law::ContactForce;
+pub use wall_load::WallLoad;

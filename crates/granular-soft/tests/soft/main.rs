@@ -17,3 +17,4 @@ mod resting_column;
 mod rolling_resistance;
 mod spatial_order;
 mod viscoelastic_restitution;
+mod wall_loads;
