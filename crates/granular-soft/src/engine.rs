@@ -554,6 +554,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     /// // A sphere of mass 2 pressed 0.01 into a floor of stiffness 1000: the floor feels 10 down.
     /// let scene = Scene::<DVec3>::builder()
     ///     .wall(SceneWall::new(Plane::new(DVec3::ZERO, DVec3::Z)?))
+    ///     .wall_tolerance(0.02)
     ///     .particle(ParticleInit::new(DVec3::new(1.0, 0.0, 0.49), 0.5).mass(Mass::Given(2.0)))
     ///     .build()?;
     /// let law = LinearSpringDashpot::new(1000.0, 0.0, LinearVariant::Tensile)?;
