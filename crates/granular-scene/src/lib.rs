@@ -12,6 +12,8 @@
 //! - the [`Engine`] trait the event-driven, soft and contact-dynamics engines implement;
 //! - [`generate`]: lattice packings, random placement, Maxwell–Boltzmann velocities;
 //! - [`observables`]: energies, momenta, temperature, packing fraction, coordination;
+//! - [`stress`]: the contact and kinetic stress tensor in a region, from any method's
+//!   contacts;
 //! - [`io`]: CSV and legacy VTK output, LAMMPS data files.
 //!
 //! ```
@@ -47,6 +49,7 @@ pub mod observables;
 pub mod pair_table;
 pub mod particles;
 pub mod scene;
+pub mod stress;
 pub mod wall;
 
 pub use boundary::{Boundaries, LeesEdwards};

@@ -2,7 +2,8 @@
 
 use granular_core::ParameterError;
 use granular_core::{Spin, params};
-use granular_scene::wall::ParryVector;
+use granular_scene::stress::{self, ContactTerm, Region, Stress};
+use granular_scene::wall::{ParryVector, WallContact};
 use granular_scene::{
     BackwardsInTime, Boundaries, Engine, MaterialId, PairMaterial, PairTable, Scene,
 };
@@ -10,7 +11,7 @@ use granular_scene::{
 use crate::contacts::{self, Contact};
 use crate::error::SoftError;
 use crate::integrator::{Integrator, State, VelocityVerlet};
-use crate::law::{ContactForce, PairProperties};
+use crate::law::{ContactForce, Kinematics, PairProperties};
 use crate::neighbour::VerletList;
 use crate::pair_laws::{MaterialLaws, WallLaws, common_material};
 use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
@@ -671,6 +672,61 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         )
     }
 
+    /// The stress in `region` at the current state: the contact part from every
+    /// particle–particle contact (counted where its branch vector crosses the particles'
+    /// surfaces' midpoint, x_j + b a_j/(a_i + a_j)) and every particle–wall contact (at its
+    /// contact point, branch from there to the centre), and the kinetic part about the
+    /// region's mean velocity (see [`granular_scene::stress`]). Forces as in
+    /// [`contacts`](Self::contacts). Periodic images: a contact through a periodic
+    /// boundary counts at its point near the second body.
+    #[must_use]
+    pub fn stress(&self, region: &Region<V>) -> Stress {
+        let x = self.scene.particles().positions();
+        let r = self.scene.particles().radii();
+        let pairs = self.contacts().into_iter().map(|c| {
+            let (ai, aj) = (r[c.i], r[c.j]);
+            ContactTerm {
+                point: x[c.j] + c.branch * (aj / (ai + aj)),
+                branch: c.branch,
+                force: c.force,
+            }
+        });
+        let walls = self.wall_contact_terms();
+        let p = self.scene.particles();
+        let u = stress::mean_velocity(p, region);
+        Stress {
+            contact: stress::contact_stress(pairs.chain(walls), region),
+            kinetic: stress::kinetic_stress(p, region, u),
+        }
+    }
+
+    /// The particle–wall contacts at the current state as stress terms, with the force the
+    /// law gives with the stored history, advancing nothing.
+    fn wall_contact_terms(&self) -> Vec<ContactTerm<V>> {
+        let mut terms = Vec::new();
+        for (k, (surface, wall)) in self.surfaces.iter().enumerate() {
+            let lists = &self.wall_lists;
+            for q in lists.start[k] as usize..lists.start[k + 1] as usize {
+                let i = lists.particle[q] as usize;
+                let (ri, mi) = (self.radius[i], self.inv_mass[i]);
+                let c = surface.contact(self.x[i], ri, self.time);
+                if c.gap > 0.0 || mi <= 0.0 {
+                    continue;
+                }
+                let kin = wall_kinematics::<V, S, L>(&c, self.v[i], self.w[i], ri, mi);
+                let law = self.wall_laws.get(*wall, self.material_of(i));
+                let mut history = lists.history[q];
+                let resp = law.force(&kin, &mut history, 0.0);
+                terms.push(ContactTerm {
+                    point: c.point,
+                    branch: self.x[i] - c.point,
+                    force: c.normal * resp.normal + resp.tangential,
+                });
+            }
+        }
+        terms
+    }
+
     /// Elastic energy stored in all contacts (normal and tangential springs) at the current
     /// state.
     #[must_use]
@@ -979,20 +1035,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                     worst.record(overlap / ri, overlap, ri, i, 0, Some(*wall));
                 }
                 let n = c.normal;
-                let dv = self.v[i] - c.wall_velocity;
-                let lever = S::omega::<V>(self.w[i]) * ri;
-                let mut kin = kinematics::<V>(
-                    L::TANGENTIAL,
-                    n,
-                    overlap,
-                    dv,
-                    lever,
-                    PairProperties::wall(1.0 / mi, ri),
-                );
-                if L::ROLLING {
-                    // Walls translate but do not spin.
-                    kin.relative_spin = S::omega::<V>(self.w[i]);
-                }
+                let kin = wall_kinematics::<V, S, L>(&c, self.v[i], self.w[i], ri, mi);
                 let law = self
                     .wall_laws
                     .get(*wall, self.material.get(i).copied().unwrap_or(0));
@@ -1105,6 +1148,32 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             ..self.last
         })
     }
+}
+
+/// The kinematics of a particle (velocity `v`, spin `w`, radius `ri`, inverse mass `mi`) in
+/// contact `c` with a wall.
+#[inline(always)]
+fn wall_kinematics<V: ParryVector, S: Spin, L: ContactForce<V, S>>(
+    c: &WallContact<V>,
+    v: V,
+    w: S::Omega<V>,
+    ri: f64,
+    mi: f64,
+) -> Kinematics<V> {
+    let lever = S::omega::<V>(w) * ri;
+    let mut kin = kinematics::<V>(
+        L::TANGENTIAL,
+        c.normal,
+        -c.gap,
+        v - c.wall_velocity,
+        lever,
+        PairProperties::wall(1.0 / mi, ri),
+    );
+    if L::ROLLING {
+        // Walls translate but do not spin.
+        kin.relative_spin = S::omega::<V>(w);
+    }
+    kin
 }
 
 /// The radius and inverse mass all particles share, if they do (bitwise).

@@ -5,6 +5,7 @@ mod bad_input;
 mod binary_mixture;
 mod chung_ooi;
 mod collision_invariants;
+mod confined_stress;
 mod contact_stress;
 mod energy_conservation;
 mod extreme_overlap;
