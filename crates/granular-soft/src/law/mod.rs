@@ -5,6 +5,7 @@
 //! - [`Hertz`]: F = A ξ^{3/2}, A = (4/3) E* √R*;
 //! - [`HertzKuwabaraKono`]: F = A ξ^{3/2} + B √ξ ξ̇ (clipped at zero);
 //! - [`DampedHertz`]: Hertz with the dashpot of Tsuji et al. that gives a chosen restitution;
+//! - [`ConstantPull`]: any law plus the constant DMT adhesion 2π w R* while in contact;
 //! - [`Frictional`]: any normal law plus the [`CundallStrack`] tangential spring with a
 //!   Coulomb cap (μ_s sticking, μ_d sliding);
 //! - [`RollingResistance`]: any law of spinning bodies plus a rolling-resistance torque
@@ -18,6 +19,7 @@
 //! particles ([`Spinning`](granular_core::Spinning)), so the compiler rejects a frictional
 //! law on a spinless scene.
 
+mod cohesion;
 mod damped_hertz;
 mod hertz;
 mod linear;
@@ -25,6 +27,7 @@ mod materials;
 mod rolling;
 mod tangential;
 
+pub use cohesion::ConstantPull;
 pub use damped_hertz::DampedHertz;
 pub use hertz::{
     HERTZ_TIME_FACTOR, Hertz, HertzKuwabaraKono, viscoelastic_restitution,

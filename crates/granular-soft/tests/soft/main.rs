@@ -4,6 +4,7 @@
 mod bad_input;
 mod binary_mixture;
 mod chung_ooi;
+mod cohesion_pull_off;
 mod collision_invariants;
 mod confined_stress;
 mod contact_stress;
