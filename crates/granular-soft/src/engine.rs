@@ -16,6 +16,7 @@ use crate::neighbour::VerletList;
 use crate::pair_laws::{MaterialLaws, WallLaws, common_material};
 use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
 use crate::reorder;
+use crate::servo::{Piston, Servo};
 use crate::timestep;
 use crate::wall_load::WallLoad;
 use crate::walls::{Surface, WallLists, surfaces};
@@ -51,6 +52,7 @@ pub struct SoftEngineBuilder<V: ParryVector, S: Spin, L: ContactForce<V, S>, I> 
     // Per material pair, for engines built from the scene's materials.
     materials: Option<MaterialLaws<L>>,
     own_material_walls: bool,
+    servos: Vec<(usize, Servo)>,
     integrator: I,
     dt: f64,
     skin: Option<f64>,
@@ -79,6 +81,14 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     #[must_use]
     pub fn walls_of_particle_material(mut self) -> Self {
         self.own_material_walls = true;
+        self
+    }
+
+    /// Drives scene wall `wall` (a fixed plane) as a piston by `servo`: it moves along its
+    /// normal until the particles bear the servo's force (see [`Servo`]).
+    #[must_use]
+    pub fn servo(mut self, wall: usize, servo: Servo) -> Self {
+        self.servos.push((wall, servo));
         self
     }
 
@@ -124,6 +134,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             wall_law: self.wall_law,
             materials: self.materials,
             own_material_walls: self.own_material_walls,
+            servos: self.servos,
             integrator,
             dt: self.dt,
             skin: self.skin,
@@ -257,6 +268,12 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         let n = p.len();
         let zero_w = S::store_omega::<V>(V::Angular::default());
         let uniform = uniform(p.radii(), p.inv_masses());
+        let surfaces = surfaces(self.scene.walls());
+        let pistons = self
+            .servos
+            .iter()
+            .map(|&(w, servo)| Piston::new(servo, w, self.scene.walls(), &surfaces))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut engine = SoftEngine {
             x: p.positions().to_vec(),
             v: p.velocities().to_vec(),
@@ -269,7 +286,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             prev_force: vec![V::ZERO; n],
             prev_torque: vec![zero_w; n],
             list: VerletList::new(skin, near_skin),
-            surfaces: surfaces(self.scene.walls()),
+            surfaces,
+            pistons,
             wall_lists: WallLists::new(),
             wall_loads: vec![WallLoad::default(); self.scene.walls().len()],
             gravity: self.scene.gravity(),
@@ -300,6 +318,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         // Before the first step the previous forces are the initial ones.
         engine.prev_force.copy_from_slice(&engine.force);
         engine.prev_torque.copy_from_slice(&engine.torque);
+        for piston in &mut engine.pistons {
+            piston.start(&engine.wall_loads);
+        }
         let (integrator, mut state) = engine.parts();
         integrator.init(&mut state, dt);
         engine.sync();
@@ -352,6 +373,8 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     wall_lists: WallLists<V, L::History>,
     // Per scene wall, at the last evaluation.
     wall_loads: Vec<WallLoad<V>>,
+    // Walls driven by a force.
+    pistons: Vec<Piston<V>>,
     gravity: Option<V>,
     boundaries: Boundaries<V>,
     last: SoftStats,
@@ -395,6 +418,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
             wall_law: None,
             materials: None,
             own_material_walls: false,
+            servos: Vec::new(),
             integrator: VelocityVerlet::new(),
             dt,
             skin: None,
@@ -569,6 +593,16 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     #[must_use]
     pub fn wall_loads(&self) -> &[WallLoad<V>] {
         &self.wall_loads
+    }
+
+    /// How far servo-driven wall `wall` has moved along its normal since the start (`None`
+    /// for a wall without a servo).
+    #[must_use]
+    pub fn servo_displacement(&self, wall: usize) -> Option<f64> {
+        self.pistons
+            .iter()
+            .find(|p| p.wall() == wall)
+            .map(Piston::displacement)
     }
 
     /// Statistics of the last step.
@@ -883,6 +917,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 None => integrator.predict(&mut state, dt),
             }
         }
+        for piston in &mut self.pistons {
+            piston.drift(&mut self.surfaces, dt, t);
+        }
         let rebuild = self.needs_rebuild(t);
         if rebuild == Rebuild::Verlet {
             self.rebuild(t)?;
@@ -897,6 +934,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         core::mem::swap(&mut self.force, &mut self.prev_force);
         core::mem::swap(&mut self.torque, &mut self.prev_torque);
         let result = self.compute_forces(t, dt);
+        for piston in &mut self.pistons {
+            piston.kick(&self.wall_loads, dt);
+        }
         self.since_anchor += 1;
         self.time = self.anchor + self.since_anchor as f64 * self.dt;
         self.steps += 1;

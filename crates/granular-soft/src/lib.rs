@@ -53,6 +53,7 @@ mod neighbour;
 mod pair_laws;
 mod pairs;
 mod reorder;
+pub mod servo;
 pub mod timestep;
 mod wall_load;
 mod walls;
@@ -64,4 +65,5 @@ pub use engine::{
 pub use error::SoftError;
 pub use integrator::{Gear5, Integrator, State, SymplecticEuler, VelocityVerlet};
 pub use law::ContactForce;
+pub use servo::Servo;
 pub use wall_load::WallLoad;

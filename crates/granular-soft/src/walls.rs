@@ -20,9 +20,11 @@ impl<V: ParryVector> Surface<V> {
         }
     }
 
+    /// Where the surface is at `t`, up to a constant: differences measure how far it moved
+    /// (a plane re-anchored by a servo keeps its position here).
     pub(crate) fn offset(&self, t: f64) -> V {
         match self {
-            Self::Plane(p) => p.motion().offset(t),
+            Self::Plane(p) => p.point() + p.motion().offset(t),
             Self::Shape(s) => s.motion().offset(t),
         }
     }

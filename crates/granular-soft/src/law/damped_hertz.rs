@@ -143,6 +143,7 @@ mod tests {
                 (PairProperties::wall(0.1, 0.02), 7.0),
             ] {
                 let got = restitution(&law, &pair, v, 20_000.0);
+                eprintln!("e = {e}, v = {v}: {got} ({:.1e})", (got - e).abs());
                 assert!((got - e).abs() < 1e-6, "e = {e}, v = {v}: {got}");
             }
         }

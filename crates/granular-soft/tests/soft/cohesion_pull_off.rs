@@ -51,7 +51,10 @@ fn a_hanging_sphere_holds_below_the_pull_off_force_and_falls_above() {
     for load in [0.5, 0.99] {
         let xi = hang(load, load);
         let expect = ((1.0 - load) * pull / a).powf(2.0 / 3.0);
-        eprintln!("load {load} F_adh: overlap {xi:.6e}, expected {expect:.6e}");
+        eprintln!(
+            "load {load} F_adh: overlap {xi:.6e}, expected {expect:.6e}, relative {:.1e}",
+            (xi - expect).abs() / expect
+        );
         assert!(
             (xi - expect).abs() < 1e-6 * expect,
             "load {load}: {xi} vs {expect}"

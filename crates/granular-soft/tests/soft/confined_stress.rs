@@ -45,7 +45,12 @@ fn contact_stress_of_a_confined_packing_is_the_wall_traction() {
     let (sxx, syy) = (s.contact.get(0, 0) * scale, s.contact.get(1, 1) * scale);
     let loads = engine.wall_loads();
     let (px, py) = (loads[1].force.x / side, loads[3].force.y / side);
-    eprintln!("σ_xx = {sxx:.9}, F_x/L = {px:.9}; σ_yy = {syy:.9}, F_y/L = {py:.9}");
+    eprintln!(
+        "σ_xx = {sxx:.9}, F_x/L = {px:.9} (relative {:.1e}); σ_yy = {syy:.9}, F_y/L = {py:.9} ({:.1e}); kinetic {:.1e}",
+        (sxx - px).abs() / px,
+        (syy - py).abs() / py,
+        s.kinetic.trace() / px
+    );
     assert!(
         px > 0.1 && py > 0.1,
         "the packing must be compressed: {px}, {py}"

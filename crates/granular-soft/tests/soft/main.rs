@@ -17,6 +17,7 @@ mod neighbour_search;
 mod parry_walls;
 mod resting_column;
 mod rolling_resistance;
+mod servo_piston;
 mod spatial_order;
 mod viscoelastic_restitution;
 mod wall_loads;
