@@ -17,6 +17,10 @@
 //! - [`SoftEngine`]: implements [`Engine`](granular_scene::Engine) in 2D and 3D with walls
 //!   (moving too), periodic axes and Lees–Edwards shear; refuses dt > t_c/5 and stops with
 //!   an error, never NaN, when an overlap grows too deep;
+//! - laws per material pair from the scene's materials ([`SoftEngine::from_materials`]),
+//!   walls rigid or of a named material;
+//! - the force and torque on each wall ([`SoftEngine::wall_loads`]), walls driven by a force
+//!   ([`Servo`]), and the stress tensor in a region ([`SoftEngine::stress`]);
 //! - [`timestep`]: contact times, the step for a target error, the Rayleigh time;
 //! - [`contacts`]: the contacts of the current state on request ([`SoftEngine::contacts`]),
 //!   for contact forces, coordination numbers and the contact stress.
