@@ -234,12 +234,10 @@ impl<V: ParryVector, S: Spin> SceneBuilder<V, S> {
             particles.push(*init, m.density())?;
         }
         for (w, wall) in self.walls.iter().enumerate() {
-            if let Some(material) = wall.material
-                && usize::from(material) >= materials.len()
-            {
+            if usize::from(wall.material) >= materials.len() {
                 return Err(SceneError::UnknownWallMaterial {
                     wall: w,
-                    material: usize::from(material),
+                    material: usize::from(wall.material),
                     count: materials.len(),
                 });
             }

@@ -49,6 +49,7 @@
 pub mod contacts;
 pub mod engine;
 pub mod error;
+mod finite;
 pub mod impact;
 pub mod integrator;
 pub mod law;

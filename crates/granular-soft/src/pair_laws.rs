@@ -89,10 +89,10 @@ impl<L: Clone> MaterialLaws<L> {
     ) -> WallLaws<L> {
         let source = walls
             .iter()
-            .map(|w| match (own, w.material) {
+            .map(|w| match (own, w.rigid) {
                 (true, _) => WallSource::OwnMaterial,
-                (false, None) => WallSource::Rigid,
-                (false, Some(m)) => WallSource::Named(m),
+                (false, true) => WallSource::Rigid,
+                (false, false) => WallSource::Named(w.material),
             })
             .collect();
         WallLaws::Materials {

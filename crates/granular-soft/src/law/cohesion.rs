@@ -5,7 +5,7 @@ use core::f64::consts::PI;
 
 use granular_core::{ParameterError, Spin, Vector, params};
 
-use super::{ContactForce, Kinematics, PairProperties, Response};
+use super::{ContactForce, Kinematics, PairProperties, Response, Stiffness};
 
 /// A contact law `L` plus the DMT adhesion of work of adhesion w (surface energy per area
 /// of the interface, w = 2γ for like surfaces): while the bodies overlap, the normal force is
@@ -88,6 +88,11 @@ impl<V: Vector, S: Spin, L: ContactForce<V, S>> ContactForce<V, S> for ConstantP
 
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64> {
         self.law.contact_time(pair, speed)
+    }
+
+    /// The springs of `L`: a constant pull has none.
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        self.law.stiffness(overlap, pair)
     }
 
     #[inline]

@@ -6,7 +6,7 @@ use core::f64::consts::PI;
 use granular_core::ParameterError;
 use granular_scene::PairMaterial;
 
-use super::{Hertz, NormalLaw, PairProperties};
+use super::{Hertz, NormalLaw, PairProperties, Stiffness};
 
 /// Hertz with a dashpot that gives a chosen restitution at every impact speed and for every
 /// pair of masses and radii:
@@ -97,6 +97,15 @@ impl NormalLaw for DampedHertz {
     fn contact_time(&self, pair: &PairProperties, speed: f64) -> Option<f64> {
         self.elastic.contact_time(pair, speed)
     }
+
+    /// k_n = (3/2) A √ξ and the dashpot γ_n at ξ.
+    fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
+        let overlap = overlap.max(0.0);
+        let e_star = self.elastic.effective_young();
+        let root = (pair.effective_radius * overlap).sqrt();
+        let gamma = self.damping * (2.0 * e_star * root * pair.effective_mass).sqrt();
+        Stiffness::normal(2.0 * e_star * root, gamma)
+    }
 }
 
 #[cfg(test)]
@@ -133,8 +142,8 @@ mod tests {
 
     #[test]
     fn restitution_is_the_one_chosen_at_any_speed_and_pair() {
-        // RK4 at t_c/20 000: the integration error (which starts at the ξ^{1/4} singularity,
-        // 2·10⁻⁸ at this step in a separate convergence study) is far below the 10⁻⁶ asked.
+        // RK4 at t_c/400 000: the integration error (which starts at the ξ^{1/4} singularity,
+        // falls like the step: 5·10⁻⁷ at t_c/20 000) is far below the 10⁻⁶ asked.
         for e in [0.1, 0.5, 0.9] {
             let law = DampedHertz::from_restitution(2e9, e).unwrap();
             for (pair, v) in [
@@ -142,7 +151,7 @@ mod tests {
                 (PairProperties::new(5e-3, 4e-3, 2e-4, 1e-3), 0.05),
                 (PairProperties::wall(0.1, 0.02), 7.0),
             ] {
-                let got = restitution(&law, &pair, v, 20_000.0);
+                let got = restitution(&law, &pair, v, 400_000.0);
                 eprintln!("e = {e}, v = {v}: {got} ({:.1e})", (got - e).abs());
                 assert!((got - e).abs() < 1e-6, "e = {e}, v = {v}: {got}");
             }

@@ -29,12 +29,13 @@ fn hang(load: f64, start: f64) -> f64 {
         .particle(ParticleInit::new(DVec3::new(0.0, 0.0, -(2.0 * R - xi0)), R).mass(Mass::Given(M)))
         .build()
         .unwrap();
-    // The linearised stiffness (3/2) A √ξ sets the period: 50 steps a period at the overlap of
-    // zero load, deeper than any met here.
+    // The linearised stiffness (3/2) A √ξ sets the period: 60 steps a period at the overlap of
+    // zero load, deeper than any met here (and within the engine's head-on check, which
+    // assumes a fall through a diameter).
     let xi_max = (pull / a).powf(2.0 / 3.0);
     let period = 2.0 * std::f64::consts::PI * (M / (1.5 * a * xi_max.sqrt())).sqrt();
     let law = ConstantPull::dmt(DampedHertz::from_restitution(E_STAR, 0.3).unwrap(), W).unwrap();
-    let mut engine = SoftEngine::builder(scene, law, period / 50.0)
+    let mut engine = SoftEngine::builder(scene, law, period / 60.0)
         .impact_speed(1e-3)
         .build()
         .unwrap();
