@@ -4,7 +4,9 @@
 //! cargo run --release --example chute [-- --data PATH --steps 300 --skin 0.2 --near-skin 0.05 --out DIR]
 //! ```
 //!
-//! 44 800 spheres (d = 1, ρ = 1) settled on a floor at z = 0, periodic in x and y, under
+//! 44 800 spheres (d = 1, ρ = 1) settled on a floor at z = 0 (the bed that
+//! `benches/peers/make_chute_bed.sh` makes with the `settle` example, written as a LAMMPS
+//! data file), periodic in x and y, under
 //! gravity 1 tilted 26° from −z towards +x. Contacts follow LAMMPS `gran/hooke/history`
 //! with k_n = 2000, k_t = 2/7 k_n, γ_n = 50 per unit effective mass (the force is
 //! k_n ξ + m* γ_n ξ̇ with a tensile tail, as in LAMMPS), no tangential damping (dampflag 0),
@@ -16,13 +18,35 @@
 use std::path::PathBuf;
 use std::time::Instant;
 
+use clap::Parser;
 use granular::prelude::*;
 use granular::scene::{Engine, ParticleInit, generate, io, observables, wall::Plane};
 use granular::soft::SoftEngine;
 use granular::soft::law::{
     CundallStrack, Frictional, LinearSpringDashpot, LinearVariant, TangentialStiffness,
 };
-use granular_examples::{Args, Report};
+use granular_examples::{Output, Report, cli};
+
+/// The LAMMPS chute benchmark scene (44 800 spheres on a tilted floor), run with granular-soft.
+#[derive(Debug, Parser)]
+#[command(name = "chute")]
+struct Cli {
+    /// LAMMPS data file of the settled bed [default: out/chute_bed/chute.data, made by
+    /// benches/peers/make_chute_bed.sh; a cubic lattice if absent]
+    #[arg(long, value_name = "PATH")]
+    data: Option<PathBuf>,
+    /// Time steps of dt = 0.001 (in √(d/g))
+    #[arg(long, default_value_t = 300)]
+    steps: u64,
+    /// Verlet skin of the neighbour list (in d)
+    #[arg(long, default_value_t = 0.2)]
+    skin: f64,
+    /// Skin of the near list (in d) [default: granular::soft::DEFAULT_NEAR_SKIN × skin]
+    #[arg(long)]
+    near_skin: Option<f64>,
+    #[command(flatten)]
+    output: Output,
+}
 
 fn main() {
     if let Err(e) = run() {
@@ -31,12 +55,9 @@ fn main() {
     }
 }
 
+/// The settled bed that `benches/peers/make_chute_bed.sh` makes with the `settle` example.
 fn default_data() -> PathBuf {
-    let shared = std::env::var("SHARED").map_or_else(
-        |_| PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../../shared"),
-        PathBuf::from,
-    );
-    shared.join("bench/chute.data")
+    PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("../out/chute_bed/chute.data")
 }
 
 /// The bed when the peer's data file is not at hand: the same 44 800 spheres in the same
@@ -63,13 +84,13 @@ fn lattice_bed() -> Result<Bed, Box<dyn std::error::Error>> {
 }
 
 fn run() -> Result<(), Box<dyn std::error::Error>> {
-    let args = Args::from_env()?;
-    let data = args.string("data", &default_data().display().to_string());
-    let steps: u64 = args.get("steps", 300)?;
-    let skin: f64 = args.get("skin", 0.2)?;
-    let near_skin: f64 = args.get("near-skin", granular::soft::DEFAULT_NEAR_SKIN * skin)?;
-    let out = args.out_dir("chute")?;
-    args.finish()?;
+    let cli = cli::parse::<Cli>();
+    let data = cli.data.unwrap_or_else(default_data).display().to_string();
+    let (steps, skin) = (cli.steps, cli.skin);
+    let near_skin = cli
+        .near_skin
+        .unwrap_or(granular::soft::DEFAULT_NEAR_SKIN * skin);
+    let out = cli.output.dir("chute")?;
 
     let default = default_data().display().to_string();
     let (lo, hi, inits, bed) = if data == default && !std::path::Path::new(&data).exists() {

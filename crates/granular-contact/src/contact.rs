@@ -6,7 +6,7 @@ use granular_scene::wall::{ParryVector, SceneWall, Wall, WallKind};
 use granular_scene::{Particles, Scene};
 
 use crate::error::ContactError;
-use crate::graph::{ContactState, Local};
+use crate::graph::{ContactState, CoulombCone, Local};
 use crate::grid::pair_grid;
 use crate::local::Delassus;
 
@@ -44,6 +44,10 @@ pub struct Contact<V> {
     pub(crate) free: Local<V>,
     pub(crate) impulse: Local<V>,
     pub(crate) state: ContactState,
+    pub(crate) cone: CoulombCone,
+    /// The tensile impulse the contact may carry in this step (cohesive force × h; 0 for
+    /// none): the impulse shifted by it, r + hold n, lies in the cone.
+    pub(crate) hold: f64,
 }
 
 impl<V: Vector> Contact<V> {
@@ -95,6 +99,12 @@ impl<V: Vector> Contact<V> {
     pub fn state(&self) -> ContactState {
         self.state
     }
+
+    /// The Coulomb cone of the contact's material pair.
+    #[must_use]
+    pub fn cone(&self) -> CoulombCone {
+        self.cone
+    }
 }
 
 const WALL_BIT: u64 = 1 << 31;
@@ -134,6 +144,8 @@ fn new_contact<V: Vector>(
         free: Local::ZERO,
         impulse: Local::ZERO,
         state: ContactState::Open,
+        cone: CoulombCone::FRICTIONLESS,
+        hold: 0.0,
     }
 }
 

@@ -7,12 +7,13 @@ use granular_scene::{BackwardsInTime, Engine, Scene};
 use crate::contact::{Contact, MAX_PARTICLES, Partner, detect, end_gaps};
 use crate::correction::PositionProjection;
 use crate::error::ContactError;
-use crate::graph::CoulombCone;
+use crate::jacobi::Jacobi;
 use crate::law::ContactLaw;
 use crate::report::{AdvanceReport, StepReport, Totals};
 use crate::settings::Settings;
-use crate::shift::{Shift, prepare};
-use crate::solver::{Bodies, Outcome, Stopping, classify, gauss_seidel, warm_start};
+use crate::settings::Solver;
+use crate::shift::{Materials, Shift, prepare};
+use crate::solver::{Bodies, Outcome, Stopping, Sweeper, classify, solve, warm_start};
 
 /// Non-smooth contact dynamics of a scene of rigid disks (2D) or spheres (3D).
 ///
@@ -35,7 +36,6 @@ pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     scene: Scene<V, S>,
     law: L,
     settings: Settings,
-    cone: CoulombCone,
     alert: f64,
     overlap_tolerance: f64,
     time: f64,
@@ -47,11 +47,14 @@ pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     rng: Option<Xoshiro256PlusPlus>,
     last: StepReport,
     totals: Totals,
+    wall_forces: Vec<V>,
     // Scratch of a step.
     trial: Trial<V, S>,
     wall_velocity: Vec<(V, V)>,
+    wall_materials: Vec<granular_scene::MaterialId>,
     start_normal: Vec<f64>,
     order: Vec<usize>,
+    jacobi: Jacobi<V>,
     projection: PositionProjection<V>,
 }
 
@@ -79,6 +82,7 @@ struct Saved<V: Vector, S: Spin> {
     time: f64,
     last: StepReport,
     totals: Totals,
+    wall_forces: Vec<V>,
 }
 
 impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
@@ -109,8 +113,8 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         let inv_mass = p.inv_masses().to_vec();
         let inv_inertia = p.inv_inertias().to_vec();
         let rng = settings.shuffle.map(|seed| rng::stream(seed, 0));
+        let walls = scene.walls().len();
         Ok(Self {
-            cone: law.cone(),
             scene,
             law,
             settings,
@@ -125,6 +129,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             rng,
             last: StepReport::default(),
             totals: Totals::default(),
+            wall_forces: vec![V::ZERO; walls],
             trial: Trial {
                 contacts: Vec::new(),
                 velocity: Vec::new(),
@@ -132,8 +137,10 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
                 position: Vec::new(),
             },
             wall_velocity: Vec::new(),
+            wall_materials: Vec::new(),
             start_normal: Vec::new(),
             order: Vec::new(),
+            jacobi: Jacobi::default(),
             projection: PositionProjection::new(),
         })
     }
@@ -191,6 +198,14 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.last
     }
 
+    /// The mean force each wall took over the last step, by wall index: minus the sum of
+    /// the impulses of its contacts over the step length (a box's faces summed). Zero
+    /// before the first step.
+    #[must_use]
+    pub fn wall_forces(&self) -> &[V] {
+        &self.wall_forces
+    }
+
     /// Steps, sweeps and accepted unconverged steps since the engine was built.
     #[must_use]
     pub fn totals(&self) -> Totals {
@@ -240,9 +255,17 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
                 .iter()
                 .map(|w| (w.motion().velocity(t0), w.motion().velocity(t1))),
         );
+        self.wall_materials.clear();
+        self.wall_materials
+            .extend(self.scene.walls().iter().map(|w| w.material));
+        let materials = Materials {
+            particles: self.scene.particles().materials(),
+            walls: &self.wall_materials,
+        };
         prepare::<V, S, L>(
             contacts,
             &self.law,
+            materials,
             shift,
             &self.wall_velocity,
             self.scene.gravity(),
@@ -251,11 +274,24 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         );
         if self.settings.warm_start {
             let scale = h / self.warm_step;
-            warm_start::<V, S, L>(contacts, &self.warm, scale, self.cone, &mut bodies);
+            warm_start::<V, S, L>(contacts, &self.warm, scale, &mut bodies);
         }
-        self.order.clear();
-        self.order.extend(0..contacts.len());
         let mut rng = self.rng.clone();
+        let sweeper = match self.settings.solver {
+            Solver::GaussSeidel => {
+                self.order.clear();
+                self.order.extend(0..contacts.len());
+                Sweeper::GaussSeidel {
+                    order: &mut self.order,
+                    rng: &mut rng,
+                }
+            }
+            Solver::Jacobi => {
+                self.jacobi
+                    .prepare(contacts, self.inv_mass.len(), &self.inv_mass);
+                Sweeper::Jacobi(&mut self.jacobi)
+            }
+        };
         let stop = Stopping {
             tolerance: self.settings.tolerance,
             max_iterations: self.settings.max_iterations,
@@ -264,16 +300,8 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             h,
             theta,
         };
-        let solved = gauss_seidel::<V, S, L>(
-            contacts,
-            &mut self.order,
-            &mut rng,
-            self.cone,
-            stop,
-            &self.start_normal,
-            &mut bodies,
-        )
-        .map_err(|residual| ContactError::Diverged { time: t1, residual })?;
+        let solved = solve::<V, S, L>(contacts, sweeper, stop, &self.start_normal, &mut bodies)
+            .map_err(|residual| ContactError::Diverged { time: t1, residual })?;
         let converged = solved.residual <= stop.tolerance && solved.penetration <= stop.depth;
         if !converged && !self.settings.accept_unconverged {
             return Err(unconverged(t1, solved, stop));
@@ -286,7 +314,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             alert,
             ..StepReport::default()
         };
-        classify::<V, S, L>(contacts, self.cone, stop.tolerance, &bodies, &mut report);
+        classify::<V, S, L>(contacts, stop.tolerance, &bodies, &mut report);
 
         // Positions, then periodic wrap.
         let boundaries = *self.scene.boundaries();
@@ -362,10 +390,18 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.warm.extend(
             self.contacts
                 .iter()
-                .filter(|c| c.impulse.normal > 0.0)
+                .filter(|c| c.impulse.normal + c.hold > 0.0)
                 .map(|c| (c.key, c.impulse_vector())),
         );
         self.warm_step = h;
+        if !self.wall_forces.is_empty() {
+            self.wall_forces.fill(V::ZERO);
+            for c in &self.contacts {
+                if let Partner::Wall { wall, .. } = c.partner {
+                    self.wall_forces[wall] -= c.impulse_vector() * (1.0 / h);
+                }
+            }
+        }
         self.rng = rng;
         self.time = t1;
         self.last = report;
@@ -438,6 +474,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             time: self.time,
             last: self.last,
             totals: self.totals,
+            wall_forces: self.wall_forces.clone(),
         }
     }
 
@@ -454,6 +491,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.time = saved.time;
         self.last = saved.last;
         self.totals = saved.totals;
+        self.wall_forces = saved.wall_forces;
     }
 }
 

@@ -15,8 +15,10 @@
 //!   engine renumbers its copy of the particles in cell order, keeping the user's numbering
 //!   in everything it shows;
 //! - [`SoftEngine`]: implements [`Engine`](granular_scene::Engine) in 2D and 3D with walls
-//!   (moving too), periodic axes and Lees–Edwards shear; refuses dt > t_c/5 and stops with
-//!   an error, never NaN, when an overlap grows too deep;
+//!   (moving too), periodic axes and Lees–Edwards shear; checks the step at every list
+//!   rebuild against the contacts of the current state (t_c/5 at the current approach
+//!   speeds, and every spring of every contact) and stops with an error, never NaN, when a
+//!   step fails (too deep an overlap, a non-finite value), standing at the last good step;
 //! - laws per material pair from the scene's materials ([`SoftEngine::from_materials`]),
 //!   walls rigid or of a named material;
 //! - the force and torque on each wall ([`SoftEngine::wall_loads`]), walls driven by a force
