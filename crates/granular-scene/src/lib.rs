@@ -14,6 +14,8 @@
 //! - [`observables`]: energies, momenta, temperature, packing fraction, coordination;
 //!   [`observables_rdf`]: the radial distribution function and its contact value;
 //!   [`observables_stress`]: the kinetic pressure tensor and the mean squared displacement;
+//! - [`stress`]: the contact and kinetic stress tensor in a region, from any method's
+//!   contacts;
 //! - [`io`]: CSV and legacy VTK output, LAMMPS data files.
 //!
 //! ```
@@ -51,6 +53,7 @@ pub mod observables_stress;
 pub mod pair_table;
 pub mod particles;
 pub mod scene;
+pub mod stress;
 pub mod wall;
 
 pub use boundary::{Boundaries, LeesEdwards};

@@ -1,17 +1,24 @@
 //! The soft-potential engine: contact forces on a Verlet list, integrated with a fixed step.
 
+use granular_core::ParameterError;
 use granular_core::{Spin, params};
-use granular_scene::wall::ParryVector;
-use granular_scene::{BackwardsInTime, Boundaries, Engine, Scene};
+use granular_scene::stress::{self, ContactTerm, Region, Stress};
+use granular_scene::wall::{ParryVector, WallContact};
+use granular_scene::{
+    BackwardsInTime, Boundaries, Engine, MaterialId, PairMaterial, PairTable, Scene,
+};
 
 use crate::contacts::{self, Contact};
 use crate::error::SoftError;
 use crate::finite::StateColumns;
 use crate::integrator::{Integrator, State, VelocityVerlet};
-use crate::law::{ContactForce, PairProperties};
+use crate::law::{ContactForce, Kinematics, PairProperties};
 use crate::neighbour::VerletList;
+use crate::pair_laws::{MaterialLaws, WallLaws, common_material};
 use crate::pairs::{self, Columns, Sums, Touch, Worst, kinematics};
 use crate::reorder;
+use crate::servo::{Piston, Servo};
+use crate::wall_load::WallLoad;
 use crate::walls::{Surface, WallLists, surfaces};
 
 mod step_check;
@@ -44,6 +51,10 @@ pub struct SoftEngineBuilder<V: ParryVector, S: Spin, L: ContactForce<V, S>, I> 
     scene: Scene<V, S>,
     law: L,
     wall_law: Option<L>,
+    // Per material pair, for engines built from the scene's materials.
+    materials: Option<MaterialLaws<L>>,
+    own_material_walls: bool,
+    servos: Vec<(usize, Servo)>,
     integrator: I,
     dt: f64,
     skin: Option<f64>,
@@ -56,12 +67,61 @@ pub struct SoftEngineBuilder<V: ParryVector, S: Spin, L: ContactForce<V, S>, I> 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
     SoftEngineBuilder<V, S, L, I>
 {
-    /// The law for particle–wall contacts (default: the particle–particle law, with the
-    /// wall as a body of infinite mass and radius).
+    /// One law for every particle–wall contact, the wall a body of infinite mass and radius
+    /// (default for [`SoftEngine::builder`]: its one law; for
+    /// [`SoftEngine::from_materials`]: the law of each particle's and wall's materials).
     #[must_use]
     pub fn wall_law(mut self, law: L) -> Self {
         self.wall_law = Some(law);
         self
+    }
+
+    /// Every wall contact takes the law of the particle's own material pair (a, a), the wall
+    /// a body of infinite mass and radius: walls of the particles' own material, whatever the
+    /// scene says of them. Only for [`SoftEngine::from_materials`] (a one-law engine does
+    /// this already).
+    #[must_use]
+    pub fn walls_of_particle_material(mut self) -> Self {
+        self.own_material_walls = true;
+        self
+    }
+
+    /// Drives scene wall `wall` (a fixed plane) as a piston by `servo`: it moves along its
+    /// normal until the particles bear the servo's force (see [`Servo`]).
+    #[must_use]
+    pub fn servo(mut self, wall: usize, servo: Servo) -> Self {
+        self.servos.push((wall, servo));
+        self
+    }
+
+    /// Replaces the law of particle materials (a, b) and (b, a), where a measured pair value
+    /// overrides the mixing rule.
+    ///
+    /// # Errors
+    /// An id outside the scene's materials, or an engine not built from materials.
+    pub fn pair_law(mut self, a: MaterialId, b: MaterialId, law: L) -> Result<Self, SoftError> {
+        let tables = self.materials.as_mut().ok_or_else(not_from_materials)?;
+        tables.particles.set_pair(a, b, law)?;
+        Ok(self)
+    }
+
+    /// Replaces the law of a particle of material `p` against a wall of material `wall`
+    /// (`None`: a rigid wall).
+    ///
+    /// # Errors
+    /// An id outside the scene's materials, or an engine not built from materials.
+    pub fn wall_pair_law(
+        mut self,
+        p: MaterialId,
+        wall: Option<MaterialId>,
+        law: L,
+    ) -> Result<Self, SoftError> {
+        let tables = self.materials.as_mut().ok_or_else(not_from_materials)?;
+        match wall {
+            None => tables.rigid.set_ordered(p, 0, law)?,
+            Some(w) => tables.named.set_ordered(p, w, law)?,
+        }
+        Ok(self)
     }
 
     /// The integrator (default [`VelocityVerlet`]).
@@ -74,6 +134,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             scene: self.scene,
             law: self.law,
             wall_law: self.wall_law,
+            materials: self.materials,
+            own_material_walls: self.own_material_walls,
+            servos: self.servos,
             integrator,
             dt: self.dt,
             skin: self.skin,
@@ -133,6 +196,33 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         self
     }
 
+    /// The laws of the engine: one for all particle pairs when the particles share a
+    /// material (or the engine has one law), the table otherwise; the wall laws.
+    fn resolve_laws(&self) -> Laws<L> {
+        let Some(tables) = &self.materials else {
+            let walls = WallLaws::Single(self.wall_law.clone().unwrap_or_else(|| self.law.clone()));
+            return Laws {
+                law: self.law.clone(),
+                mixed: None,
+                material: Vec::new(),
+                walls,
+            };
+        };
+        let ids = self.scene.particles().materials();
+        let common = common_material(ids);
+        let (a, b) = common.map_or((0, 0), |m| (m, m));
+        let walls = match &self.wall_law {
+            Some(law) => WallLaws::Single(law.clone()),
+            None => tables.wall_laws(self.scene.walls(), self.own_material_walls),
+        };
+        Laws {
+            law: tables.particles.get(a, b).clone(),
+            mixed: common.is_none().then(|| tables.particles.clone()),
+            material: ids.to_vec(),
+            walls,
+        }
+    }
+
     /// Validates and starts the engine: builds the neighbour list and evaluates the forces
     /// of the initial state.
     ///
@@ -167,7 +257,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             }
             .into());
         }
-        let wall_law = self.wall_law.unwrap_or_else(|| self.law.clone());
+        let laws = self.resolve_laws();
         // The floor of the approach speeds the step check assumes: the user's impact speed,
         // and a fall through one diameter under gravity.
         let fall = self
@@ -188,6 +278,12 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         crate::error::fits_u32(n, "particles")?;
         let zero_w = S::store_omega::<V>(V::Angular::default());
         let uniform = uniform(p.radii(), p.inv_masses());
+        let surfaces = surfaces(self.scene.walls());
+        let pistons = self
+            .servos
+            .iter()
+            .map(|&(w, servo)| Piston::new(servo, w, self.scene.walls(), &surfaces))
+            .collect::<Result<Vec<_>, _>>()?;
         let mut engine = SoftEngine {
             x: p.positions().to_vec(),
             v: p.velocities().to_vec(),
@@ -200,13 +296,23 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             prev_force: vec![V::ZERO; n],
             prev_torque: vec![zero_w; n],
             list: VerletList::new(skin, near_skin),
-            surfaces: surfaces(self.scene.walls()),
+            surfaces,
+            pistons,
             wall_lists: WallLists::new(),
+            wall_loads: vec![WallLoad::default(); self.scene.walls().len()],
             gravity: self.scene.gravity(),
             boundaries: *self.scene.boundaries(),
             scene: self.scene,
-            law: self.law,
-            wall_law,
+            law: laws.law,
+            mixed: laws.mixed,
+            present: {
+                let mut present = laws.material.clone();
+                present.sort_unstable();
+                present.dedup();
+                present
+            },
+            material: laws.material,
+            wall_laws: laws.walls,
             integrator: self.integrator,
             dt,
             time: 0.0,
@@ -230,6 +336,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
         // Before the first step the previous forces are the initial ones.
         engine.prev_force.copy_from_slice(&engine.force);
         engine.prev_torque.copy_from_slice(&engine.torque);
+        for piston in &mut engine.pistons {
+            piston.start(&engine.wall_loads);
+        }
         let (integrator, mut state) = engine.parts();
         integrator.init(&mut state, dt);
         engine.sync();
@@ -252,8 +361,15 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
 #[derive(Debug, Clone)]
 pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = VelocityVerlet<V, S>> {
     scene: Scene<V, S>,
+    // The particle–particle law when one serves every pair (the particles share a material).
     law: L,
-    wall_law: L,
+    // The law per material pair when the particles are a mixture.
+    mixed: Option<PairTable<L>>,
+    // The material of each particle (internal order; empty for a one-law engine).
+    material: Vec<MaterialId>,
+    // The materials the particles have (ascending).
+    present: Vec<MaterialId>,
+    wall_laws: WallLaws<L>,
     integrator: I,
     dt: f64,
     time: f64,
@@ -275,6 +391,10 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     list: VerletList<V, L::History>,
     surfaces: Vec<(Surface<V>, usize)>,
     wall_lists: WallLists<V, L::History>,
+    // Per scene wall, at the last evaluation.
+    wall_loads: Vec<WallLoad<V>>,
+    // Walls driven by a force.
+    pistons: Vec<Piston<V>>,
     gravity: Option<V>,
     boundaries: Boundaries<V>,
     last: SoftStats,
@@ -314,7 +434,11 @@ enum Rebuild {
 }
 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, VelocityVerlet<V, S>> {
-    /// A builder for `scene` with contact law `law` and time step `dt`.
+    /// A builder for `scene` with one contact law `law` for every contact and time step
+    /// `dt`: particle–particle, and particle–wall with the wall a body of infinite mass and
+    /// radius (the particles' own law at the walls; [`SoftEngineBuilder::wall_law`] sets
+    /// another). The scene's materials are not read: for laws from them, per material pair
+    /// and with rigid or named walls, see [`SoftEngine::from_materials`].
     #[must_use]
     pub fn builder(
         scene: Scene<V, S>,
@@ -325,6 +449,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
             scene,
             law,
             wall_law: None,
+            materials: None,
+            own_material_walls: false,
+            servos: Vec::new(),
             integrator: VelocityVerlet::new(),
             dt,
             skin: None,
@@ -334,6 +461,65 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
             spatial_order: true,
         }
     }
+
+    /// A builder whose laws come from the scene's materials: `rule` turns the properties of
+    /// each material pair ([`PairMaterial`]: E*, G*, e, μ_s, μ_d by the mixing rules of
+    /// [`Material::pair`](granular_scene::Material::pair)) into its law, for every pair of
+    /// particle materials and for every particle material against each wall: a rigid wall
+    /// ([`Material::against_rigid`](granular_scene::Material::against_rigid)) or one of a
+    /// named material. [`SoftEngineBuilder::pair_law`] and
+    /// [`SoftEngineBuilder::wall_pair_law`] override single pairs.
+    ///
+    /// Particles of one material run on one law, as fast as [`SoftEngine::builder`]; a
+    /// mixture reads the law of each contact from the table.
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use granular_core::Spinning;
+    /// use granular_scene::{Material, ParticleInit, Scene, wall::{Plane, SceneWall}};
+    /// use granular_soft::{SoftEngine, law::{DampedHertz, Frictional}};
+    ///
+    /// let glass = Material::new(2500.0, 63e9, 0.23, 0.9)?.with_friction(0.4, 0.4)?;
+    /// let rubber = Material::new(1100.0, 0.01e9, 0.49, 0.5)?.with_friction(0.9, 0.9)?;
+    /// let scene = Scene::<DVec3, Spinning>::builder()
+    ///     .material(glass)
+    ///     .material(rubber)
+    ///     .wall(SceneWall::new(Plane::new(DVec3::ZERO, DVec3::Z)?)) // rigid
+    ///     .particle(ParticleInit::new(DVec3::new(0.0, 0.0, 0.01), 0.002))
+    ///     .particle(ParticleInit::new(DVec3::new(0.0, 0.0, 0.02), 0.002).material(1))
+    ///     .build()?;
+    /// let engine = SoftEngine::from_materials(scene, 1e-7, Frictional::hertz_mindlin)?.build()?;
+    /// # let _ = engine;
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    ///
+    /// # Errors
+    /// The first error `rule` returns.
+    pub fn from_materials(
+        scene: Scene<V, S>,
+        dt: f64,
+        rule: impl FnMut(&PairMaterial) -> Result<L, ParameterError>,
+    ) -> Result<SoftEngineBuilder<V, S, L, VelocityVerlet<V, S>>, SoftError> {
+        let tables = MaterialLaws::new(scene.materials(), rule)?;
+        let mut builder = Self::builder(scene, tables.particles.get(0, 0).clone(), dt);
+        builder.materials = Some(tables);
+        Ok(builder)
+    }
+}
+
+/// The laws an engine runs on, resolved at build.
+struct Laws<L> {
+    law: L,
+    mixed: Option<PairTable<L>>,
+    material: Vec<MaterialId>,
+    walls: WallLaws<L>,
+}
+
+fn not_from_materials() -> SoftError {
+    ParameterError::Inconsistent {
+        what: "per-pair laws need an engine built with SoftEngine::from_materials".to_string(),
+    }
+    .into()
 }
 
 impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEngine<V, S, L, I> {
@@ -373,10 +559,48 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         self.list.near.builds()
     }
 
-    /// The particle–particle law.
+    /// The particle–particle law of the particles' common material (of material pair (0, 0)
+    /// for a mixture, whose laws differ per pair).
     #[must_use]
     pub fn law(&self) -> &L {
         &self.law
+    }
+
+    /// The force and torque the particles exert on each scene wall at the last evaluation
+    /// (in the scene's order of walls; see [`WallLoad`]).
+    ///
+    /// ```
+    /// use glam::DVec3;
+    /// use granular_scene::{Engine, Mass, ParticleInit, Scene, wall::{Plane, SceneWall}};
+    /// use granular_soft::{SoftEngine, law::{LinearSpringDashpot, LinearVariant}};
+    ///
+    /// // A sphere of mass 2 pressed 0.01 into a floor of stiffness 1000: the floor feels 10 down.
+    /// let scene = Scene::<DVec3>::builder()
+    ///     .wall(SceneWall::new(Plane::new(DVec3::ZERO, DVec3::Z)?))
+    ///     .wall_tolerance(0.02)
+    ///     .particle(ParticleInit::new(DVec3::new(1.0, 0.0, 0.49), 0.5).mass(Mass::Given(2.0)))
+    ///     .build()?;
+    /// let law = LinearSpringDashpot::new(1000.0, 0.0, LinearVariant::Tensile)?;
+    /// let engine = SoftEngine::builder(scene, law, 1e-4).build()?;
+    /// let floor = engine.wall_loads()[0];
+    /// assert!((floor.force - DVec3::new(0.0, 0.0, -10.0)).length() < 1e-9);
+    /// // Applied at (1, 0, 0): torque (1, 0, 0) × (0, 0, −10) = (0, 10, 0) about the origin.
+    /// assert!((floor.torque - DVec3::new(0.0, 10.0, 0.0)).length() < 1e-9);
+    /// # Ok::<(), Box<dyn std::error::Error>>(())
+    /// ```
+    #[must_use]
+    pub fn wall_loads(&self) -> &[WallLoad<V>] {
+        &self.wall_loads
+    }
+
+    /// How far servo-driven wall `wall` has moved along its normal since the start (`None`
+    /// for a wall without a servo).
+    #[must_use]
+    pub fn servo_displacement(&self, wall: usize) -> Option<f64> {
+        self.pistons
+            .iter()
+            .find(|p| p.wall() == wall)
+            .map(Piston::displacement)
     }
 
     /// Statistics of the last step.
@@ -405,6 +629,21 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         } else {
             &self.user_torque
         }
+    }
+
+    /// The law of the pair of internal particles `i`, `j`.
+    #[inline]
+    fn pair_law(&self, i: usize, j: usize) -> &L {
+        match &self.mixed {
+            Some(table) => table.get(self.material[i], self.material[j]),
+            None => &self.law,
+        }
+    }
+
+    /// The material of internal particle `i` (0 for a one-law engine, which reads none).
+    #[inline]
+    fn material_of(&self, i: usize) -> MaterialId {
+        self.material.get(i).copied().unwrap_or(0)
     }
 
     /// The scene's index of internal particle `k`.
@@ -454,14 +693,70 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             radius: &self.radius[..n],
             inv_mass: &self.inv_mass[..n],
             uniform: self.uniform,
+            material: &self.material,
         };
         contacts::contacts(
             &columns,
             &self.list,
-            &self.law,
+            |i, j| self.pair_law(i, j),
             self.boundaries.lees_edwards.is_some(),
             |k| self.user_index(k),
         )
+    }
+
+    /// The stress in `region` at the current state: the contact part from every
+    /// particle–particle contact (counted where its branch vector crosses the particles'
+    /// surfaces' midpoint, x_j + b a_j/(a_i + a_j)) and every particle–wall contact (at its
+    /// contact point, branch from there to the centre), and the kinetic part about the
+    /// region's mean velocity (see [`granular_scene::stress`]). Forces as in
+    /// [`contacts`](Self::contacts). Periodic images: a contact through a periodic
+    /// boundary counts at its point near the second body.
+    #[must_use]
+    pub fn stress(&self, region: &Region<V>) -> Stress {
+        let x = self.scene.particles().positions();
+        let r = self.scene.particles().radii();
+        let pairs = self.contacts().into_iter().map(|c| {
+            let (ai, aj) = (r[c.i], r[c.j]);
+            ContactTerm {
+                point: x[c.j] + c.branch * (aj / (ai + aj)),
+                branch: c.branch,
+                force: c.force,
+            }
+        });
+        let walls = self.wall_contact_terms();
+        let p = self.scene.particles();
+        let u = stress::mean_velocity(p, region);
+        Stress {
+            contact: stress::contact_stress(pairs.chain(walls), region),
+            kinetic: stress::kinetic_stress(p, region, u),
+        }
+    }
+
+    /// The particle–wall contacts at the current state as stress terms, with the force the
+    /// law gives with the stored history, advancing nothing.
+    fn wall_contact_terms(&self) -> Vec<ContactTerm<V>> {
+        let mut terms = Vec::new();
+        for (k, (surface, wall)) in self.surfaces.iter().enumerate() {
+            let lists = &self.wall_lists;
+            for q in lists.start[k] as usize..lists.start[k + 1] as usize {
+                let i = lists.particle[q] as usize;
+                let (ri, mi) = (self.radius[i], self.inv_mass[i]);
+                let c = surface.contact(self.x[i], ri, self.time);
+                if c.gap > 0.0 || mi <= 0.0 {
+                    continue;
+                }
+                let kin = wall_kinematics::<V, S, L>(&c, self.v[i], self.w[i], ri, mi);
+                let law = self.wall_laws.get(*wall, self.material_of(i));
+                let mut history = lists.history[q];
+                let resp = law.force(&kin, &mut history, 0.0);
+                terms.push(ContactTerm {
+                    point: c.point,
+                    branch: self.x[i] - c.point,
+                    force: c.normal * resp.normal + resp.tangential,
+                });
+            }
+        }
+        terms
     }
 
     /// Elastic energy stored in all contacts (normal and tangential springs) at the current
@@ -483,19 +778,20 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                             / (self.radius[i] + self.radius[j]),
                     };
                     e += self
-                        .law
+                        .pair_law(i, j)
                         .elastic_energy(overlap, &pair, &self.list.history(p));
                 }
             }
         }
-        for (k, (s, _)) in self.surfaces.iter().enumerate() {
+        for (k, (s, wall)) in self.surfaces.iter().enumerate() {
             for q in self.wall_lists.start[k] as usize..self.wall_lists.start[k + 1] as usize {
                 let i = self.wall_lists.particle[q] as usize;
                 let c = s.contact(self.x[i], self.radius[i], self.time);
                 if c.gap < 0.0 && self.inv_mass[i] > 0.0 {
                     let pair = PairProperties::wall(1.0 / self.inv_mass[i], self.radius[i]);
                     e += self
-                        .wall_law
+                        .wall_laws
+                        .get(*wall, self.material_of(i))
                         .elastic_energy(-c.gap, &pair, &self.wall_lists.history[q]);
                 }
             }
@@ -573,6 +869,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         reorder::permute(&mut self.radius, p);
         reorder::permute(&mut self.inv_mass, p);
         reorder::permute(&mut self.inv_inertia, p);
+        reorder::permute(&mut self.material, p);
         reorder::permute(&mut self.force, p);
         reorder::permute(&mut self.torque, p);
         reorder::permute(&mut self.prev_force, p);
@@ -620,6 +917,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 None => integrator.predict(&mut state, dt),
             }
         }
+        for piston in &mut self.pistons {
+            piston.drift(&mut self.surfaces, dt, t);
+        }
         let rebuild = self.needs_rebuild(t);
         if rebuild == Rebuild::Verlet {
             self.rebuild(t)?;
@@ -636,6 +936,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         let result = self
             .compute_forces(t, dt)
             .and_then(|()| self.check_finite(t, Columns5::ForcesOnly));
+        for piston in &mut self.pistons {
+            piston.kick(&self.wall_loads, dt);
+        }
         self.since_anchor += 1;
         self.time = self.anchor + self.since_anchor as f64 * self.dt;
         self.steps += 1;
@@ -659,18 +962,26 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
         let mut worst = Worst::default();
         let uniform = self.uniform.is_some();
-        let contacts = match (self.boundaries.lees_edwards.is_some(), uniform) {
-            (true, false) => self.pair_forces::<true, true, false>(&mut worst, dt),
-            (true, true) => self.pair_forces::<true, true, true>(&mut worst, dt),
-            (false, _) if !self.boundaries.any_periodic() => {
-                if uniform {
-                    self.pair_forces::<false, false, true>(&mut worst, dt)
-                } else {
-                    self.pair_forces::<false, false, false>(&mut worst, dt)
-                }
+        let sheared = self.boundaries.lees_edwards.is_some();
+        let periodic = self.boundaries.any_periodic();
+        let contacts = match (periodic, sheared, uniform, self.mixed.is_some()) {
+            (_, _, _, true) if sheared => {
+                self.pair_forces::<true, true, false, true>(&mut worst, dt)
             }
-            (false, false) => self.pair_forces::<true, false, false>(&mut worst, dt),
-            (false, true) => self.pair_forces::<true, false, true>(&mut worst, dt),
+            (true, _, _, true) => self.pair_forces::<true, false, false, true>(&mut worst, dt),
+            (false, _, _, true) => self.pair_forces::<false, false, false, true>(&mut worst, dt),
+            (_, true, false, _) => self.pair_forces::<true, true, false, false>(&mut worst, dt),
+            (_, true, true, _) => self.pair_forces::<true, true, true, false>(&mut worst, dt),
+            (false, false, true, _) => {
+                self.pair_forces::<false, false, true, false>(&mut worst, dt)
+            }
+            (false, false, false, _) => {
+                self.pair_forces::<false, false, false, false>(&mut worst, dt)
+            }
+            (true, false, false, _) => {
+                self.pair_forces::<true, false, false, false>(&mut worst, dt)
+            }
+            (true, false, true, _) => self.pair_forces::<true, false, true, false>(&mut worst, dt),
         };
         let wall_contacts = if self.surfaces.is_empty() {
             0
@@ -703,7 +1014,12 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
 
     /// The hot loop: the particle–particle forces (see [`pairs`](crate::pairs)).
     #[inline(never)]
-    fn pair_forces<const PERIODIC: bool, const SHEARED: bool, const UNIFORM: bool>(
+    fn pair_forces<
+        const PERIODIC: bool,
+        const SHEARED: bool,
+        const UNIFORM: bool,
+        const MIXED: bool,
+    >(
         &mut self,
         worst: &mut Worst,
         dt: f64,
@@ -716,17 +1032,19 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             radius: &self.radius[..n],
             inv_mass: &self.inv_mass[..n],
             uniform: self.uniform,
+            material: &self.material,
         };
         let mut sums = Sums {
             force: &mut self.force[..n],
             torque: &mut self.torque[..n],
         };
-        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED, UNIFORM>(
+        pairs::pair_forces::<V, S, L, PERIODIC, SHEARED, UNIFORM, MIXED>(
             &columns,
             &mut sums,
             &mut self.list,
             &mut self.batch,
             &self.law,
+            self.mixed.as_ref(),
             worst,
             dt,
         )
@@ -735,7 +1053,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     fn wall_forces(&mut self, t: f64, worst: &mut Worst, dt: f64) -> usize {
         let has_history = core::mem::size_of::<L::History>() > 0;
         let mut contacts = 0;
+        self.wall_loads.fill(WallLoad::default());
         for (k, (surface, wall)) in self.surfaces.iter().enumerate() {
+            let load = &mut self.wall_loads[*wall];
             let lists = &mut self.wall_lists;
             for q in lists.start[k] as usize..lists.start[k + 1] as usize {
                 let i = lists.particle[q] as usize;
@@ -757,22 +1077,20 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                     worst.record(overlap / ri, overlap, ri, i, 0, Some(*wall));
                 }
                 let n = c.normal;
-                let dv = self.v[i] - c.wall_velocity;
-                let lever = S::omega::<V>(self.w[i]) * ri;
-                let mut kin = kinematics::<V>(
-                    L::TANGENTIAL,
-                    n,
-                    overlap,
-                    dv,
-                    lever,
-                    PairProperties::wall(1.0 / mi, ri),
-                );
+                let kin = wall_kinematics::<V, S, L>(&c, self.v[i], self.w[i], ri, mi);
+                let law = self
+                    .wall_laws
+                    .get(*wall, self.material.get(i).copied().unwrap_or(0));
+                let resp = law.force(&kin, &mut lists.history[q], dt);
+                let f = n * resp.normal + resp.tangential;
+                self.force[i] += f;
+                // The wall feels −f at the contact point (and the opposite rolling torque).
+                load.force -= f;
+                load.torque -= c.point.cross(f);
+                load.contacts += 1;
                 if L::ROLLING {
-                    // Walls translate but do not spin.
-                    kin.relative_spin = S::omega::<V>(self.w[i]);
+                    load.torque -= resp.rolling_torque;
                 }
-                let resp = self.wall_law.force(&kin, &mut lists.history[q], dt);
-                self.force[i] += n * resp.normal + resp.tangential;
                 if L::TANGENTIAL && S::ROTATES {
                     let nf = n.cross(resp.tangential);
                     self.torque[i] = S::store_omega::<V>(S::omega::<V>(self.torque[i]) - nf * ri);
@@ -908,6 +1226,32 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             }),
         }
     }
+}
+
+/// The kinematics of a particle (velocity `v`, spin `w`, radius `ri`, inverse mass `mi`) in
+/// contact `c` with a wall.
+#[inline(always)]
+fn wall_kinematics<V: ParryVector, S: Spin, L: ContactForce<V, S>>(
+    c: &WallContact<V>,
+    v: V,
+    w: S::Omega<V>,
+    ri: f64,
+    mi: f64,
+) -> Kinematics<V> {
+    let lever = S::omega::<V>(w) * ri;
+    let mut kin = kinematics::<V>(
+        L::TANGENTIAL,
+        c.normal,
+        -c.gap,
+        v - c.wall_velocity,
+        lever,
+        PairProperties::wall(1.0 / mi, ri),
+    );
+    if L::ROLLING {
+        // Walls translate but do not spin.
+        kin.relative_spin = S::omega::<V>(w);
+    }
+    kin
 }
 
 /// The radius and inverse mass all particles share, if they do (bitwise).

@@ -19,6 +19,10 @@
 //!   rebuild against the contacts of the current state (t_c/5 at the current approach
 //!   speeds, and every spring of every contact) and stops with an error, never NaN, when a
 //!   step fails (too deep an overlap, a non-finite value), standing at the last good step;
+//! - laws per material pair from the scene's materials ([`SoftEngine::from_materials`]),
+//!   walls rigid or of a named material;
+//! - the force and torque on each wall ([`SoftEngine::wall_loads`]), walls driven by a force
+//!   ([`Servo`]), and the stress tensor in a region ([`SoftEngine::stress`]);
 //! - [`timestep`]: contact times, the step for a target error, the Rayleigh time;
 //! - [`contacts`]: the contacts of the current state on request ([`SoftEngine::contacts`]),
 //!   for contact forces, coordination numbers and the contact stress.
@@ -53,9 +57,12 @@ pub mod integrator;
 pub mod law;
 mod near;
 mod neighbour;
+mod pair_laws;
 mod pairs;
 mod reorder;
+pub mod servo;
 pub mod timestep;
+mod wall_load;
 mod walls;
 
 pub use contacts::Contact;
@@ -65,3 +72,5 @@ pub use engine::{
 pub use error::SoftError;
 pub use integrator::{Gear5, Integrator, State, SymplecticEuler, VelocityVerlet};
 pub use law::ContactForce;
+pub use servo::Servo;
+pub use wall_load::WallLoad;

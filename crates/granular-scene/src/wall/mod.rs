@@ -69,24 +69,31 @@ pub enum WallKind<V: ParryVector> {
 pub struct SceneWall<V: ParryVector> {
     /// Geometry and motion.
     pub kind: WallKind<V>,
-    /// Material (index into the scene's material table).
+    /// Material (index into the scene's material table); 0 unless named.
     pub material: MaterialId,
+    /// Whether the wall is rigid (E → ∞): true unless a material is named. Engines that
+    /// build contact laws from materials then give a particle's contact with it the
+    /// properties of [`Material::against_rigid`](crate::Material::against_rigid) instead of
+    /// those of the pair with `material`.
+    pub rigid: bool,
 }
 
 impl<V: ParryVector> SceneWall<V> {
-    /// A wall of material 0.
+    /// A rigid wall (E → ∞), of material 0 for engines that do not model rigidity.
     #[must_use]
     pub fn new(kind: impl Into<WallKind<V>>) -> Self {
         Self {
             kind: kind.into(),
             material: 0,
+            rigid: true,
         }
     }
 
-    /// Made of this material.
+    /// Made of this material of the scene (no longer rigid).
     #[must_use]
     pub fn material(mut self, material: MaterialId) -> Self {
         self.material = material;
+        self.rigid = false;
         self
     }
 }

@@ -18,6 +18,7 @@
 use core::f64::consts::PI;
 
 use granular_core::Spin;
+use granular_scene::MaterialId;
 use granular_scene::wall::ParryVector;
 
 use super::SoftEngine;
@@ -142,6 +143,18 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
     }
 
+    /// The laws a particle of `material` meets with other particles.
+    fn partner_laws(&self, material: MaterialId) -> Vec<&L> {
+        match &self.mixed {
+            Some(table) => self
+                .present
+                .iter()
+                .map(|&b| table.get(material, b))
+                .collect(),
+            None => vec![&self.law],
+        }
+    }
+
     /// The rotational part a²/I of the tangential mobility of particle `i` (0 without spin).
     fn rolling_mobility(&self, i: usize) -> f64 {
         if S::ROTATES {
@@ -172,15 +185,22 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         for i in 0..self.x.len() {
             let (im, r) = (self.inv_mass[i], self.radius[i]);
             let mobility = self.rolling_mobility(i);
-            let key = (im.to_bits(), r.to_bits(), mobility.to_bits());
+            let material = self.material_of(i);
+            let key = (im.to_bits(), r.to_bits(), mobility.to_bits(), material);
             if im <= 0.0 || last == Some(key) {
                 continue;
             }
             last = Some(key);
             let m = 1.0 / im;
-            if pairs {
+            // Every law the particle's material meets: one, or a row of a mixture's table
+            // (materials no particle has are skipped).
+            for law in pairs
+                .then(|| self.partner_laws(material))
+                .into_iter()
+                .flatten()
+            {
                 let equal = PairProperties::new(m, r, m, r);
-                if let Some(tc) = self.law.contact_time(&equal, pair_speed) {
+                if let Some(tc) = law.contact_time(&equal, pair_speed) {
                     tightest.offer(tc / 5.0, || Source::HeadOn {
                         particle: i,
                         wall: false,
@@ -188,13 +208,15 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                         contact_time: tc,
                     });
                 }
-                let s = self.law.stiffness(0.0, &equal);
+                let s = law.stiffness(0.0, &equal);
                 let tangential_mass = 1.0 / (2.0 * (im + mobility));
                 tightest.springs(&s, 0.5 * m, tangential_mass, i, Partner::EqualParticle, 0.0);
             }
-            if walls {
+            let scene_walls = if walls { self.wall_loads.len() } else { 0 };
+            for w in 0..scene_walls {
+                let law = self.wall_laws.get(w, material);
                 let wall = PairProperties::wall(m, r);
-                if let Some(tc) = self.wall_law.contact_time(&wall, wall_speed) {
+                if let Some(tc) = law.contact_time(&wall, wall_speed) {
                     tightest.offer(tc / 5.0, || Source::HeadOn {
                         particle: i,
                         wall: true,
@@ -202,7 +224,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                         contact_time: tc,
                     });
                 }
-                let s = self.wall_law.stiffness(0.0, &wall);
+                let s = law.stiffness(0.0, &wall);
                 tightest.springs(&s, m, 1.0 / (im + mobility), i, Partner::AnyWall, 0.0);
             }
         }
@@ -224,7 +246,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 effective_mass: 1.0 / sum,
                 effective_radius: ri * rj / (ri + rj),
             };
-            let s = self.law.stiffness(overlap, &pair);
+            let s = self.pair_law(i, j).stiffness(overlap, &pair);
             let tangential_mass = 1.0 / (sum + self.rolling_mobility(i) + self.rolling_mobility(j));
             let partner = Partner::Particle(j);
             tightest.springs(&s, 1.0 / sum, tangential_mass, i, partner, overlap);
@@ -243,7 +265,10 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                     continue;
                 }
                 let pair = PairProperties::wall(1.0 / im, r);
-                let s = self.wall_law.stiffness(overlap, &pair);
+                let s = self
+                    .wall_laws
+                    .get(*wall, self.material_of(i))
+                    .stiffness(overlap, &pair);
                 let tangential_mass = 1.0 / (im + self.rolling_mobility(i));
                 let partner = Partner::Wall(*wall);
                 tightest.springs(&s, 1.0 / im, tangential_mass, i, partner, overlap);

@@ -2,8 +2,11 @@
 //! physics or the property it checks.
 
 mod bad_input;
+mod binary_mixture;
 mod chung_ooi;
+mod cohesion_pull_off;
 mod collision_invariants;
+mod confined_stress;
 mod contact_stress;
 mod differential;
 mod energy_conservation;
@@ -19,7 +22,9 @@ mod parry_walls;
 mod reference;
 mod resting_column;
 mod rolling_resistance;
+mod servo_piston;
 mod spatial_order;
 mod step_limits;
 mod turning_contact;
 mod viscoelastic_restitution;
+mod wall_loads;
