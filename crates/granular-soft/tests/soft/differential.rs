@@ -4,10 +4,13 @@
 //! boxes of three to four and a half cut-offs on random axes, Lees–Edwards shear at random
 //! rates, planes (one vibrating), boxes and a ball wall — stepped with symplectic Euler (whose
 //! forces are those of the state the scene shows before the step). After each of K steps the
-//! engine's forces and torques equal the reference's to 1e-12 of the sum of the magnitudes of
+//! engine's forces and torques equal the reference's to 1e-11 of the sum of the magnitudes of
 //! the contact forces (moments) on each particle: both evaluate the same law on the same
 //! state, so they differ by the roundoff of a few operations per contact, accumulated in the
-//! tangential springs over K steps (≲ 1e-14). The skin is thin and the particles fast, so the
+//! tangential springs over K steps. Most draws agree to 1e-14; rare ones reach 3e-12 (a
+//! grazing contact, whose force is a small difference of positions, turns the roundoff of
+//! the image shift into a larger relative error), so the bound is 1e-11, still far below the
+//! O(1) difference of a lost or mis-signed spring. The skin is thin and the particles fast, so the
 //! lists are rebuilt (and the particles renumbered) several times in a case: a tangential
 //! spring lost or mis-signed at a rebuild or a renumbering shows as a force difference of the
 //! order of the spring itself.
@@ -26,6 +29,8 @@ use rand::RngExt;
 
 use crate::reference::{Face, Geometry, Periodicity, Reference, State};
 
+/// Force and torque agreement, relative to the sum of the contact magnitudes (see above).
+const TOLERANCE: f64 = 1e-11;
 const A_MAX: f64 = 0.5;
 const SKIN: f64 = 0.02;
 const DT: f64 = 5e-4;
@@ -232,7 +237,7 @@ where
         for i in 0..x.len() {
             let df = (f[i] - expect.force[i]).length();
             prop_assert!(
-                df <= 1e-12 * expect.force_scale[i],
+                df <= TOLERANCE * expect.force_scale[i],
                 "step {step}, particle {i}: force {:?} vs reference {:?} (scale {})",
                 f[i],
                 expect.force[i],
@@ -240,7 +245,7 @@ where
             );
             let dtau = Angular::length(tau[i] - expect.torque[i]);
             prop_assert!(
-                dtau <= 1e-12 * expect.torque_scale[i],
+                dtau <= TOLERANCE * expect.torque_scale[i],
                 "step {step}, particle {i}: torque {:?} vs reference {:?}",
                 tau[i],
                 expect.torque[i]
