@@ -1,6 +1,6 @@
 //! What a run of the event-driven engine reports.
 
-use granular_scene::observables_stress::Tensor;
+use granular_scene::stress::Tensor;
 
 /// Counts and sums over one call of `advance_to` (or, from
 /// [`EventDriven::totals`](crate::EventDriven::totals), since the engine started).
@@ -91,18 +91,18 @@ impl Stats {
     /// The collisional part of the pressure tensor over the interval, Σ r_ij,a J_b /(V Δt)
     /// for a system of volume `volume`: the momentum the collisions carry across a plane,
     /// per area and time. Add the kinetic part
-    /// ([`kinetic_pressure_tensor`](granular_scene::observables_stress::kinetic_pressure_tensor),
+    /// ([`kinetic_stress`](granular_scene::stress::kinetic_stress),
     /// averaged over the interval) for the pressure tensor.
     #[must_use]
     pub fn collisional_pressure_tensor(&self, volume: f64) -> Tensor {
         let scale = 1.0 / (volume * self.duration());
-        self.virial_tensor.map(|row| row.map(|x| x * scale))
+        Tensor(self.virial_tensor.0.map(|row| row.map(|x| x * scale)))
     }
 
     /// Adds the counts and sums of `other` (a later interval) to these.
     pub fn absorb(&mut self, other: &Self) {
         self.absorb_counts(other);
-        for (row, other_row) in self.virial_tensor.iter_mut().zip(&other.virial_tensor) {
+        for (row, other_row) in self.virial_tensor.0.iter_mut().zip(&other.virial_tensor.0) {
             for (x, y) in row.iter_mut().zip(other_row) {
                 *x += y;
             }

@@ -13,7 +13,6 @@
 //! - [`generate`]: lattice packings, random placement, Maxwell–Boltzmann velocities;
 //! - [`observables`]: energies, momenta, temperature, packing fraction, coordination;
 //!   [`observables_rdf`]: the radial distribution function and its contact value;
-//!   [`observables_stress`]: the kinetic pressure tensor and the mean squared displacement;
 //! - [`stress`]: the contact and kinetic stress tensor in a region, from any method's
 //!   contacts;
 //! - [`io`]: CSV and legacy VTK output, LAMMPS data files.
@@ -49,7 +48,6 @@ pub mod io;
 pub mod material;
 pub mod observables;
 pub mod observables_rdf;
-pub mod observables_stress;
 pub mod pair_table;
 pub mod particles;
 pub mod scene;

@@ -136,3 +136,26 @@ pub fn coordination_number<V: Vector, S: Spin>(
     }
     2.0 * contacts as f64 / n as f64
 }
+
+/// Mean squared displacement ⟨|r(t) − r(0)|²⟩ between two sets of *unwrapped* positions
+/// (continuous trajectories, not folded back into a periodic box), equal in length.
+///
+/// ```
+/// use granular_scene::observables::mean_squared_displacement;
+/// use glam::DVec2;
+/// let start = [DVec2::ZERO, DVec2::ONE];
+/// let now = [DVec2::new(3.0, 4.0), DVec2::ONE];
+/// assert_eq!(mean_squared_displacement(&start, &now), 12.5);
+/// ```
+#[must_use]
+pub fn mean_squared_displacement<V: Vector>(start: &[V], now: &[V]) -> f64 {
+    if start.is_empty() {
+        return 0.0;
+    }
+    start
+        .iter()
+        .zip(now)
+        .map(|(&a, &b)| (b - a).length_squared())
+        .sum::<f64>()
+        / start.len() as f64
+}

@@ -137,12 +137,14 @@ pub fn contact_stress<V: Vector>(
 }
 
 /// The kinetic stress (1/V) Σ m (v − u) ⊗ (v − u) of the movable particles whose centre lies
-/// in `region`, about the streaming velocity `u`.
+/// in `region`, about the streaming velocity field `flow` (u(r): a constant such as
+/// [`mean_velocity`], or the profile of a shear flow). Its trace over D is n k T; with the
+/// collisional or contact part it makes the pressure tensor.
 #[must_use]
 pub fn kinetic_stress<V: Vector, S: Spin>(
     particles: &Particles<V, S>,
     region: &Region<V>,
-    streaming: V,
+    flow: impl Fn(V) -> V,
 ) -> Tensor {
     let inv_volume = 1.0 / region.volume();
     let p = particles;
@@ -151,8 +153,8 @@ pub fn kinetic_stress<V: Vector, S: Spin>(
         .zip(p.velocities())
         .zip(p.inv_masses())
         .filter(|((x, _), w)| **w > 0.0 && region.contains(**x))
-        .fold(Tensor::default(), |sum, ((_, v), w)| {
-            let c = *v - streaming;
+        .fold(Tensor::default(), |sum, ((x, v), w)| {
+            let c = *v - flow(*x);
             sum.add_scaled(&Tensor::outer(c, c), inv_volume / w)
         })
 }
@@ -224,7 +226,7 @@ mod tests {
         let region = Region::new(DVec3::splat(-0.5), DVec3::splat(1.5)).unwrap();
         let u = mean_velocity(scene.particles(), &region);
         assert!((u - DVec3::new(0.0, 1.0 / 3.0, 0.0)).length() < 1e-15);
-        let k = kinetic_stress(scene.particles(), &region, u);
+        let k = kinetic_stress(scene.particles(), &region, |_| u);
         assert!((k.get(0, 0) - 0.75).abs() < 1e-15);
         assert!((k.get(1, 1) - 1.0 / 12.0).abs() < 1e-15);
         assert!((k.get(0, 1) + 0.25).abs() < 1e-15 && (k.get(1, 0) + 0.25).abs() < 1e-15);

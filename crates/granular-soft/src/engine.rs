@@ -728,7 +728,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         let u = stress::mean_velocity(p, region);
         Stress {
             contact: stress::contact_stress(pairs.chain(walls), region),
-            kinetic: stress::kinetic_stress(p, region, u),
+            kinetic: stress::kinetic_stress(p, region, |_| u),
         }
     }
 

@@ -969,7 +969,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// The particles' positions now along their continuous trajectories, in the scene's
     /// numbering: the scene's positions are folded back into the periodic box, these are
     /// not (each periodic wrap is counted), as the mean squared displacement needs
-    /// ([`mean_squared_displacement`](granular_scene::observables_stress::mean_squared_displacement)).
+    /// ([`mean_squared_displacement`](granular_scene::observables::mean_squared_displacement)).
     #[must_use]
     pub fn unwrapped_positions(&self) -> Vec<V> {
         let mut out = vec![V::ZERO; self.state.len()];
@@ -1683,8 +1683,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
         self.run.end = self.time;
         self.run.wall_seconds = clock.elapsed().as_secs_f64();
         self.totals.absorb_counts(&self.run);
-        let rows = self.totals.virial_tensor.iter().zip(&tensor_before);
-        for (out, (now, before)) in self.run.virial_tensor.iter_mut().zip(rows) {
+        let rows = self.totals.virial_tensor.0.iter().zip(&tensor_before.0);
+        for (out, (now, before)) in self.run.virial_tensor.0.iter_mut().zip(rows) {
             for (x, (a, b)) in out.iter_mut().zip(now.iter().zip(before)) {
                 *x = a - b;
             }

@@ -91,7 +91,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.run.virial += impulse.dot(dr);
         for a in 0..V::DIM {
             for b in 0..V::DIM {
-                self.totals.virial_tensor[a][b] += dr.get(a) * impulse.get(b);
+                self.totals.virial_tensor.0[a][b] += dr.get(a) * impulse.get(b);
             }
         }
         self.run.dissipated += dissipated;

@@ -8,8 +8,9 @@ use glam::DVec3;
 use granular_collision::PerfectSlip;
 use granular_core::Restitution;
 use granular_events::{EventDriven, Stats};
+use granular_scene::observables::mean_squared_displacement;
 use granular_scene::observables_rdf::RadialDistribution;
-use granular_scene::observables_stress::{kinetic_pressure_tensor, mean_squared_displacement};
+use granular_scene::stress::{Region, kinetic_stress};
 use granular_scene::{Engine, observables};
 
 /// Carnahan–Starling contact value g(σ) = (1 − η/2)/(1 − η)³.
@@ -55,7 +56,8 @@ fn contact_value_and_pressure_tensor_against_carnahan_starling_at_packing_030() 
         sum.absorb(&engine.advance_to(t).unwrap());
         let p = engine.scene().particles();
         g.add(p, engine.scene().boundaries(), t);
-        let k = kinetic_pressure_tensor(p, volume, |_| DVec3::ZERO);
+        let (lo, hi) = engine.scene().boundaries().domain.unwrap();
+        let k = kinetic_stress(p, &Region::new(lo, hi).unwrap(), |_| DVec3::ZERO).0;
         for a in 0..3 {
             for b in 0..3 {
                 kinetic[a][b] += k[a][b] / f64::from(snapshots);
@@ -77,7 +79,7 @@ fn contact_value_and_pressure_tensor_against_carnahan_starling_at_packing_030() 
     assert!(err_fit < 0.02);
     assert!(err_rate < 0.02);
 
-    let coll = sum.collisional_pressure_tensor(volume);
+    let coll = sum.collisional_pressure_tensor(volume).0;
     let p_cs = number_density * kt * (1.0 + 4.0 * eta * g_cs);
     let trace: f64 = (0..3).map(|a| coll[a][a]).sum();
     // The tensor's trace is the scalar virial, summed in another order: roundoff only.

@@ -10,7 +10,7 @@ use glam::{DVec2, DVec3};
 use granular_collision::PerfectSlip;
 use granular_core::{Restitution, Vector};
 use granular_events::{EventDriven, Stats};
-use granular_scene::observables_stress::kinetic_pressure_tensor;
+use granular_scene::stress::{Region, kinetic_stress};
 use granular_scene::{Engine, Mass, ParryVector, ParticleInit, Scene};
 
 /// The lattice gas of `cells` cells per side at `packing`, temperature 1, sheared at
@@ -72,14 +72,15 @@ fn run<V: ParryVector, L: granular_collision::CollisionLaw<V, granular_core::Spi
     let mut total = Stats::default();
     let mut heating = 0.0;
     let mut t = engine.time();
-    let mut kin_before = kinetic_pressure_tensor(engine.scene().particles(), volume, &flow);
+    let region = Region::new(lo, hi).unwrap();
+    let mut kin_before = kinetic_stress(engine.scene().particles(), &region, &flow).0;
     for _ in 0..samples {
         t += dt;
         let s = engine.advance_to(t).unwrap();
         total.absorb(&s);
         let p = engine.scene().particles();
-        let kin = kinetic_pressure_tensor(p, volume, &flow);
-        let coll = s.collisional_pressure_tensor(volume);
+        let kin = kinetic_stress(p, &region, &flow).0;
+        let coll = s.collisional_pressure_tensor(volume).0;
         let p_xy = 0.5 * (kin[0][1] + kin_before[0][1]) + coll[0][1];
         // Shear heats at −P_xy γ̇ per volume.
         heating += -p_xy * rate * volume * dt;
