@@ -42,6 +42,9 @@ use crate::stats::Stats;
 
 pub(crate) use predict::{Images, Quadratic, State, bound_above, exit_time};
 
+/// No parted partner (see `EventDriven::parted`).
+const NOT_PARTED: (u32, u32) = (u32::MAX, 0);
+
 /// Largest overlap of two particles accepted at the start, relative to their contact
 /// distance a_i + a_j (and the largest penetration of a wall, relative to the radius).
 ///
@@ -606,7 +609,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             pinned,
             all_images,
             scratch: Vec::new(),
-            parted: vec![(u32::MAX, 0); n],
+            parted: Vec::new(),
             halted: None,
             drift_power: 0.0,
             drift_rate: 0.0,
@@ -804,7 +807,8 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     /// straight and not approaching, so through the image they touch by they only move
     /// apart: that contact is not predicted again (a pair left touching by e = 0 would
     /// otherwise collide again at once, by roundoff). Another periodic image may still
-    /// come round and is predicted as usual.
+    /// come round and is predicted as usual. Empty until a collision leaves a pair
+    /// touching with no resolved normal speed (e = 0, a graze): other runs read nothing.
     parted: Vec<(u32, u32)>,
     /// The error that stopped a run: every later call is refused with it.
     halted: Option<EventsError>,
@@ -1142,7 +1146,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let me = self.state[i];
         let odd_any = !self.resting.is_empty() || !self.pinned.is_empty();
         let count_i = me.own;
-        let parted = self.parted[i];
+        let parted = self.parted.get(i).copied().unwrap_or(NOT_PARTED);
         // Equal radii (the common case): one contact distance, no load of radii at all.
         let (a_i, sigma) = match self.uniform_radius {
             Some(sigma) if UNIFORM => (0.0, sigma),
@@ -1267,7 +1271,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             if j == i || self.is_odd(i) || self.is_odd(j) {
                 continue;
             }
-            let parted = self.parted[i] == (j as u32, self.state[j].own);
+            let parted = self.parted.get(i) == Some(&(j as u32, self.state[j].own));
             let (pj, vj) = self.state[j].at(now, g, self.has_gravity);
             let sigma = self.radius[i] + self.radius[j];
             let raw = me.pos - pj;

@@ -50,8 +50,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             // tangent): no impulse, no collision. A straight pair can then not touch again
             // before one of them collides.
             if straight {
-                self.parted[i] = (j as u32, self.state[j].own);
-                self.parted[j] = (i as u32, self.state[i].own);
+                self.part(i, j);
             }
             self.run.grazes += 1;
             self.predict(i);
@@ -80,11 +79,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.since_renumbered += 1;
         self.count_collision(i);
         self.count_collision(j);
-        (self.parted[i], self.parted[j]) = if straight {
-            ((j as u32, self.state[j].own), (i as u32, self.state[i].own))
-        } else {
-            ((u32::MAX, 0), (u32::MAX, 0))
-        };
+        // Left touching without a resolved normal speed (e = 0, or roundoff of it): the
+        // pair is parted, so the contact is not taken again at once.
+        let g_after = (bi.velocity - bj.velocity).dot(n);
+        if straight && g_after.abs() <= 1e-9 * g_n.abs() {
+            self.part(i, j);
+        } else if !self.parted.is_empty() {
+            self.parted[i] = super::NOT_PARTED;
+            self.parted[j] = super::NOT_PARTED;
+        }
         if !self.resting.is_empty() {
             self.after_hit_while_resting(i);
             self.after_hit_while_resting(j);
@@ -98,6 +101,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.predict(i);
         self.predict(j);
         Ok(true)
+    }
+
+    /// Records `i` and `j` as parted (their counters as they are now).
+    fn part(&mut self, i: usize, j: usize) {
+        if self.parted.is_empty() {
+            self.parted = vec![super::NOT_PARTED; self.state.len()];
+        }
+        self.parted[i] = (j as u32, self.state[j].own);
+        self.parted[j] = (i as u32, self.state[i].own);
     }
 
     /// Carries g·Σ m v along when particle `i`'s velocity changes to `after`.
@@ -144,7 +156,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.run.dissipated += dissipated;
         self.run.wall_collisions += 1;
         self.count_collision(i);
-        self.parted[i] = (u32::MAX, 0);
+        if !self.parted.is_empty() {
+            self.parted[i] = super::NOT_PARTED;
+        }
         if self.tracks.is_empty() {
             self.check_stall_globally(i, None)?;
         } else {
