@@ -305,7 +305,12 @@ fn with_law<V: BallWall>(case: &Case, kind: u8) -> Result<(u64, usize), TestCase
 }
 
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    // Fixed draws: the same 32 scenes on every run, so a failure reproduces.
+    #![proptest_config(ProptestConfig {
+        cases: 32,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(0x736f_6674),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn forces_and_torques_equal_the_brute_force_reference(
