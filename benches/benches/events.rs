@@ -4,9 +4,8 @@
 //!
 //! `GRANULAR_BENCH_LARGE=1` adds N = 10⁶ (about a minute of set-up).
 //!
-//! Times are the benchmark thread's time *on a CPU* (`/proc/thread-self/schedstat`, wall
-//! clock where that is missing): the machines are shared, and time spent waiting for a core
-//! says nothing about the engine.
+//! Times are the benchmark thread's CPU time (the `cpu-time` crate): the machines are
+//! shared, and time spent waiting for a core says nothing about the engine.
 
 #![allow(missing_docs)]
 

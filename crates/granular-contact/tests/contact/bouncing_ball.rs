@@ -1,6 +1,6 @@
 //! A ball dropped on a floor with restitution e < 1 comes to rest in finite time.
 //!
-//! Reference (REFERENCES.md §2, the inelastic collapse of a bouncing ball): dropped from a
+//! Reference (docs/references.md §2, the inelastic collapse of a bouncing ball): dropped from a
 //! gap h₀ at rest, the ball bounces infinitely often but stops at
 //! t_tot = √(2h₀/g) (1 + e)/(1 − e). An event-driven method must resolve every one of the
 //! infinitely many bounces (granular-events detects the collapse); Moreau–Jean takes the

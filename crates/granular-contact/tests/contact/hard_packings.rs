@@ -1,7 +1,7 @@
 //! Hard cases for the Gauss–Seidel solver: a tall stack and a hexagonal packing with
 //! redundant contacts in a box.
 //!
-//! References: a column of N beads needs O(N²) cold sweeps (REFERENCES.md §4, spectral radius
+//! References: a column of N beads needs O(N²) cold sweeps (docs/references.md §4, spectral radius
 //! cos²(π/(2N+1))); the hexagonal packing in a box is hyperstatic (more contacts than
 //! degrees of freedom), so its impulses are not unique, but every solution must balance the
 //! weight: the walls' vertical impulses sum to M g h per step (momentum balance), the packing

@@ -1,6 +1,6 @@
 //! A disk (2D) and a sphere (3D) released at rest on an inclined plane under gravity.
 //!
-//! Reference (REFERENCES.md §4, any mechanics text): a body of inertia factor q = I/(m a²)
+//! Reference (docs/references.md §4, any mechanics text): a body of inertia factor q = I/(m a²)
 //! rolls without slipping at a = g sin θ/(1 + q) iff tan θ ≤ μ (1 + q)/q; above that it
 //! slides with a = g (sin θ − μ cos θ) while friction spins it up at
 //! α = μ g cos θ/(q a). The contact problem of a single body on a plane is solved exactly by

@@ -1,6 +1,6 @@
 //! A resting column of N frictionless beads on a floor.
 //!
-//! Reference (REFERENCES.md §4): at rest each contact carries the weight above it, so over a
+//! Reference (docs/references.md §4): at rest each contact carries the weight above it, so over a
 //! step of length h the impulse between bead i − 1 and bead i (the floor for i = 0) is
 //! p_i = m g h (N − i), and nothing penetrates. Cold Gauss–Seidel needs O(N²) sweeps
 //! (spectral radius cos²(π/(2N+1))); warm-started from the previous step it needs O(1).
@@ -115,7 +115,7 @@ fn warm_start_keeps_iterations_bounded() {
         );
         assert_eq!(cold_report.unconverged_steps, 0);
     }
-    // Cold cost grows like N² (REFERENCES.md §4): from N = 5 to 80, by more than 16^1.5.
+    // Cold cost grows like N² (docs/references.md §4): from N = 5 to 80, by more than 16^1.5.
     assert!(
         cold_first[4] / cold_first[0] > 16f64.powf(1.5),
         "{cold_first:?}"
