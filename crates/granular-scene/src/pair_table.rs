@@ -129,26 +129,6 @@ impl<L> PairTable<L> {
         self.laws.iter()
     }
 
-    /// Whether one law serves every pair (an engine may then skip the look-up).
-    #[must_use]
-    pub fn is_uniform(&self) -> bool
-    where
-        L: PartialEq,
-    {
-        self.laws.windows(2).all(|w| w[0] == w[1])
-    }
-
-    /// The same table with `f` applied to every law.
-    ///
-    /// # Errors
-    /// The first error `f` returns.
-    pub fn try_map<M, E>(&self, f: impl FnMut(&L) -> Result<M, E>) -> Result<PairTable<M>, E> {
-        Ok(PairTable {
-            n: self.n,
-            laws: self.laws.iter().map(f).collect::<Result<_, _>>()?,
-        })
-    }
-
     fn check(&self, a: MaterialId, b: MaterialId) -> Result<(usize, usize), UnknownPair> {
         let (ua, ub) = (usize::from(a), usize::from(b));
         if ua < self.n && ub < self.n {
@@ -221,14 +201,12 @@ mod tests {
     }
 
     #[test]
-    fn uniform_tables_say_so() {
-        let t = PairTable::uniform(0.5, 3);
-        assert!(t.is_uniform());
+    fn uniform_tables_take_overrides() {
+        let mut t = PairTable::uniform(0.5, 3);
         assert_eq!(t.materials(), 3);
-        let mut t = t;
         t.set_pair(1, 2, 0.7).unwrap();
-        assert!(!t.is_uniform());
         assert_eq!(*t.get(2, 1), 0.7);
+        assert_eq!(*t.get(0, 1), 0.5);
     }
 
     #[test]
