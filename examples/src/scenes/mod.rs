@@ -10,6 +10,7 @@ pub mod newton_cradle;
 pub mod pile;
 pub mod settling_pile;
 pub mod shear_cell;
+pub mod silo;
 pub mod timing;
 pub mod vibrated_bed;
 

@@ -1,0 +1,395 @@
+//! A flat-bottomed 2D silo of frictional disks: its discharge through a central orifice
+//! (Beverloo's law) and the load on its closed floor (Janssen's saturation).
+//!
+//! Disks of diameters uniform in [0.9, 1.1] (mean d = 1, density 1, g = 1 along −y; times in
+//! √(d/g)), Coulomb friction μ between disks and against the walls (μ_w = μ), no bounce
+//! (e = 0), by contact dynamics (granular-contact: Moreau–Jean θ = 1, Gauss–Seidel to the
+//! relative residual `tolerance`, overlaps projected out down to 10⁻³ d).
+//!
+//! - **Discharge.** A silo `width` wide, its floor two blocks with a gap D in the middle, is
+//!   filled from a loose lattice (about `fill` d of settled disks) that falls and compacts
+//!   while it starts to flow. The vertical axis is periodic: a disk that has left through
+//!   the orifice falls 8 d and re-enters at the top of the silo, so the head stays constant
+//!   (the standard way to hold a Beverloo measurement steady). W is the number of disk
+//!   centres that cross the floor level downwards per unit time over the steady window
+//!   [`transient`, `transient + window`]; its error is half the difference of the two
+//!   halves' rates. The rates at the orifice widths are fitted by W = C (D − k d)^{3/2}
+//!   (W^{2/3} linear in D gives C and k), and the exponent separately by ln W against
+//!   ln(D − k d) with k fixed at that value; its error is the log fit's plus, in
+//!   quadrature, the change of b when k moves by its error.
+//! - **Janssen.** Columns `janssen_width` wide with a closed floor are released from a
+//!   loose lattice at several fill heights onto a floor that recedes at 10⁻³ √(g d), so
+//!   that the grains slide down the walls and the wall friction is fully mobilised
+//!   (Janssen's assumption); after `t_settle` the floor's load (the engine's wall forces,
+//!   averaged over 50 steps) gives the floor pressure p = load/width, fitted by
+//!   p(H) = p_∞ (1 − e^{−H/λ}). In 2D (per unit depth) the two side walls each carry a
+//!   friction μ_w K σ_v per unit height, so λ = width/(2 K μ_w): the fit gives K.
+//!   docs/theory.md derives both laws.
+
+mod discharge;
+pub mod fit;
+mod janssen;
+
+use std::fmt::Write as _;
+use std::path::Path;
+
+pub use discharge::{Discharge, RADII, discharge, silo};
+pub use janssen::{Column, column, disks_for};
+
+use super::timing::cpu_seconds;
+use crate::Report;
+use crate::svg::{Plot, Series, Style};
+use fit::{Beverloo, FreeBeverloo, Janssen};
+
+/// Options of the scene.
+#[derive(Debug, Clone, PartialEq, clap::Args)]
+pub struct Options {
+    /// Silo width, in mean disk diameters d.
+    #[arg(long, default_value_t = Options::default().width)]
+    pub width: f64,
+    /// Height of the settled fill, in d (sets the number of disks, ≈ 1.05 per d²).
+    #[arg(long, default_value_t = Options::default().fill)]
+    pub fill: f64,
+    /// Orifice widths D, in d, comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = Options::default().orifices)]
+    pub orifices: Vec<f64>,
+    /// Coulomb friction coefficient of every contact (disks and walls).
+    #[arg(long = "friction", default_value_t = Options::default().mu)]
+    pub mu: f64,
+    /// Time step, in √(d/g).
+    #[arg(long = "step", default_value_t = Options::default().h)]
+    pub h: f64,
+    /// Solver tolerance (relative residual, docs/theory.md).
+    #[arg(long, default_value_t = Options::default().tolerance)]
+    pub tolerance: f64,
+    /// Most Gauss–Seidel sweeps per step (steps at the cap are counted and reported).
+    #[arg(long, default_value_t = Options::default().max_sweeps)]
+    pub max_sweeps: usize,
+    /// Start of the steady window, in √(d/g) after the release.
+    #[arg(long, default_value_t = Options::default().transient)]
+    pub transient: f64,
+    /// Length of the steady window, in √(d/g).
+    #[arg(long, default_value_t = Options::default().window)]
+    pub window: f64,
+    /// Width of the closed Janssen columns, in d.
+    #[arg(long, default_value_t = Options::default().janssen_width)]
+    pub janssen_width: f64,
+    /// Fill heights of the Janssen columns, in d, comma-separated.
+    #[arg(long, value_delimiter = ',', default_values_t = Options::default().janssen_heights)]
+    pub janssen_heights: Vec<f64>,
+    /// Settling time of a Janssen column before its loads are read, in √(d/g).
+    #[arg(long, default_value_t = Options::default().t_settle)]
+    pub t_settle: f64,
+    /// Seed of the radii and the lattice jitter.
+    #[arg(long, default_value_t = Options::default().seed)]
+    pub seed: u64,
+}
+
+impl Default for Options {
+    fn default() -> Self {
+        Self {
+            width: 24.0,
+            fill: 24.0,
+            orifices: vec![4.0, 5.0, 6.0, 7.5, 9.5],
+            mu: 0.5,
+            h: 0.01,
+            tolerance: 1e-3,
+            max_sweeps: 1000,
+            transient: 8.0,
+            window: 16.0,
+            janssen_width: 8.0,
+            janssen_heights: vec![8.0, 16.0, 32.0, 48.0, 72.0],
+            t_settle: 20.0,
+            seed: 1,
+        }
+    }
+}
+
+impl Options {
+    /// Checks the options the engine does not check itself (μ, the step and the tolerance
+    /// are checked by the engine, whose errors name them).
+    ///
+    /// # Errors
+    /// The first option out of range, with its value.
+    pub fn validate(&self) -> Result<(), String> {
+        let positive = |name: &str, x: f64| {
+            if x.is_finite() && x > 0.0 {
+                Ok(())
+            } else {
+                Err(format!("--{name} must be positive, not {x}"))
+            }
+        };
+        positive("width", self.width)?;
+        positive("fill", self.fill)?;
+        positive("window", self.window)?;
+        positive("janssen-width", self.janssen_width)?;
+        positive("t-settle", self.t_settle)?;
+        if !(self.transient.is_finite() && self.transient >= 0.0) {
+            return Err(format!("--transient must be ≥ 0, not {}", self.transient));
+        }
+        for &d in &self.orifices {
+            if !(d > 2.0 * RADII.1 && d < self.width - 2.0) {
+                return Err(format!(
+                    "--orifices: {d} must exceed the largest disk ({}) and leave a ledge of 1 d each side of a silo {} wide",
+                    2.0 * RADII.1,
+                    self.width
+                ));
+            }
+        }
+        for &h in &self.janssen_heights {
+            positive("janssen-heights", h)?;
+        }
+        Ok(())
+    }
+}
+
+/// Runs the scene: `silo.png` (the discharge at the middle orifice width, mid-window),
+/// `beverloo.svg`, `janssen.svg`, `rates.csv` and `columns.csv` into `out`.
+///
+/// # Errors
+/// Invalid options (as the engine's errors), or a file that cannot be written.
+pub fn run(o: &Options, out: &Path) -> Result<Report, Box<dyn std::error::Error>> {
+    let started = cpu_seconds();
+    let mut report = Report::new();
+    let n = disks_for(o.fill, o.width);
+    report
+        .num("width", o.width, 4)
+        .line("disks", n)
+        .num("mu", o.mu, 3);
+    let runs = discharge_all(o, n, out)?;
+    beverloo(o, &runs, out, &mut report)?;
+    let discharge_seconds = cpu_seconds() - started;
+    janssen(o, out, &mut report)?;
+    report
+        .num("discharge_cpu_seconds", discharge_seconds, 3)
+        .num("cpu_seconds", cpu_seconds() - started, 3);
+    Ok(report)
+}
+
+fn discharge_all(
+    o: &Options,
+    n: usize,
+    out: &Path,
+) -> Result<Vec<Discharge>, Box<dyn std::error::Error>> {
+    let middle = o.orifices.len() / 2;
+    let mut runs = Vec::with_capacity(o.orifices.len());
+    let mut csv = String::from(
+        "orifice,rate,rate_error,first_half,second_half,longest_pause,steps,mean_sweeps,unconverged_steps\n",
+    );
+    for (k, &d) in o.orifices.iter().enumerate() {
+        let mut run = discharge(o, d, n, k == middle)?;
+        let (w, e) = run.rate();
+        let (first, second) = run.halves();
+        writeln!(
+            csv,
+            "{d},{w},{e},{first},{second},{},{},{},{}",
+            run.longest_pause(),
+            run.steps,
+            run.sweeps as f64 / run.steps.max(1) as f64,
+            run.unconverged
+        )?;
+        if let Some(image) = run.snapshot.take() {
+            image.write(&out.join("silo.png"))?;
+        }
+        runs.push(run);
+    }
+    std::fs::write(out.join("rates.csv"), csv)?;
+    Ok(runs)
+}
+
+fn beverloo(
+    o: &Options,
+    runs: &[Discharge],
+    out: &Path,
+    report: &mut Report,
+) -> Result<(), Box<dyn std::error::Error>> {
+    let d: Vec<f64> = runs.iter().map(|r| r.orifice).collect();
+    let (w, e): (Vec<f64>, Vec<f64>) = runs.iter().map(Discharge::rate).unzip();
+    // A zero spread (identical halves) would weigh one point infinitely: floor each error
+    // at the counting error of the window, √count / window.
+    let floor: Vec<f64> = w
+        .iter()
+        .map(|w| (w / o.window).sqrt())
+        .zip(&e)
+        .map(|(c, e)| c.max(*e))
+        .collect();
+    for (run, ((w, e), used)) in runs.iter().zip(w.iter().zip(&e).zip(&floor)) {
+        let key = format!("{}", run.orifice).replace('.', "_");
+        report
+            .num(&format!("rate_d{key}"), *w, 4)
+            .num(&format!("rate_d{key}_halves_spread"), *e, 2)
+            .num(&format!("rate_d{key}_error"), *used, 2)
+            .num(&format!("longest_pause_d{key}"), run.longest_pause(), 3)
+            .line(&format!("unconverged_steps_d{key}"), run.unconverged);
+    }
+    let mut plot = Plot::new(
+        "Silo discharge: Beverloo's law",
+        "orifice width D / d",
+        "flow rate W (disks per √(d/g))",
+    );
+    plot.add(Series::new(
+        "measured",
+        d.iter().copied().zip(w.iter().copied()).collect(),
+        Style::Points,
+    ));
+    if let Some(fit) = Beverloo::fit(&d, &w, &floor) {
+        report
+            .num("beverloo_c", fit.c, 4)
+            .num("beverloo_k", fit.k, 3)
+            .num("beverloo_k_error", fit.k_error, 2)
+            .num("beverloo_exponent", fit.exponent, 3)
+            .num("beverloo_exponent_error", fit.exponent_error(), 2)
+            .num("beverloo_exponent_stat", fit.exponent_stat, 2)
+            .num("beverloo_exponent_sys", fit.exponent_sys, 2)
+            .line(
+                "beverloo_exponent_within_0_15",
+                (fit.exponent - 1.5).abs() <= 0.15,
+            );
+        let (lo, hi) = (fit.k.max(0.0), d.iter().copied().fold(0.0, f64::max) * 1.05);
+        let curve = (0..=100)
+            .map(|i| lo + (hi - lo) * f64::from(i) / 100.0)
+            .map(|x| (x, fit.rate(x)))
+            .collect();
+        plot.add(Series::new(
+            &format!("C (D − k d)^1.5, C = {:.3}, k = {:.2}", fit.c, fit.k),
+            curve,
+            Style::Dashed,
+        ));
+    } else {
+        report.line(
+            "beverloo_fit",
+            "failed (a rate of zero or fewer than 3 widths)",
+        );
+    }
+    if let Some(free) = FreeBeverloo::fit(&d, &w, &floor) {
+        report
+            .num("beverloo_free_k", free.k, 3)
+            .num("beverloo_free_exponent", free.exponent, 3)
+            .num("beverloo_free_exponent_error", free.exponent_error, 2);
+    }
+    plot.write(&out.join("beverloo.svg"))?;
+    Ok(())
+}
+
+fn janssen(o: &Options, out: &Path, report: &mut Report) -> Result<(), Box<dyn std::error::Error>> {
+    let w = o.janssen_width;
+    let mut columns = Vec::with_capacity(o.janssen_heights.len());
+    let mut csv = String::from("disks,weight,height,floor_load,side_load,settled_at,at_rest\n");
+    for &h in &o.janssen_heights {
+        let c = column(o, disks_for(h, w))?;
+        writeln!(
+            csv,
+            "{},{},{},{},{},{},{}",
+            c.disks, c.weight, c.height, c.floor, c.sides, c.settled_at, c.at_rest
+        )?;
+        columns.push(c);
+    }
+    std::fs::write(out.join("columns.csv"), csv)?;
+    let h: Vec<f64> = columns.iter().map(|c| c.height).collect();
+    let p: Vec<f64> = columns.iter().map(|c| c.pressure(w)).collect();
+    // Bulk weight density ρ_b g: the columns' weight per area, W_col = ρ_b g w H, fitted
+    // through the origin.
+    let rho = columns.iter().map(|c| c.weight * c.height).sum::<f64>()
+        / (w * h.iter().map(|h| h * h).sum::<f64>());
+    let balance = columns
+        .iter()
+        .map(|c| ((c.floor + c.sides) / c.weight - 1.0).abs())
+        .fold(0.0, f64::max);
+    report
+        .num("janssen_width", w, 4)
+        .line(
+            "janssen_columns_at_rest",
+            columns.iter().filter(|c| c.at_rest).count(),
+        )
+        .num("janssen_bulk_density", rho, 4)
+        .num("janssen_worst_force_balance", balance, 2);
+    let mut plot = Plot::new(
+        "Closed silo: Janssen's saturation of the floor pressure",
+        "fill height H / d",
+        "floor pressure p (ρ g d)",
+    );
+    plot.add(Series::new(
+        "measured",
+        h.iter().copied().zip(p.iter().copied()).collect(),
+        Style::Points,
+    ));
+    let h_max = h.iter().copied().fold(0.0, f64::max);
+    plot.add(Series::new(
+        "hydrostatic ρ_b g H",
+        vec![(0.0, 0.0), (h_max, rho * h_max)],
+        Style::Line,
+    ));
+    if let Some(fit) = Janssen::fit(&h, &p) {
+        let k = w / (2.0 * o.mu * fit.lambda);
+        report
+            .num("janssen_lambda", fit.lambda, 4)
+            .num("janssen_lambda_error", fit.lambda_error, 2)
+            .num("janssen_p_sat", fit.p_sat, 4)
+            .num("janssen_p_sat_error", fit.p_sat_error, 2)
+            .num("janssen_rho_g_lambda", rho * fit.lambda, 4)
+            .num("janssen_k", k, 3)
+            .num("janssen_k_error", k * fit.lambda_error / fit.lambda, 2);
+        let curve = (0..=100)
+            .map(|i| h_max * f64::from(i) / 100.0)
+            .map(|x| (x, fit.pressure(x)))
+            .collect();
+        plot.add(Series::new(
+            &format!("p∞ (1 − exp(−H/λ)), λ = {:.1} d, K = {k:.2}", fit.lambda),
+            curve,
+            Style::Dashed,
+        ));
+    } else {
+        report.line("janssen_fit", "failed (fewer than 3 columns)");
+    }
+    plot.write(&out.join("janssen.svg"))?;
+    Ok(())
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// A silo 16 d wide with 16 d of fill, short windows: seconds.
+    fn small() -> Options {
+        Options {
+            width: 16.0,
+            fill: 16.0,
+            transient: 5.0,
+            window: 10.0,
+            janssen_width: 8.0,
+            t_settle: 15.0,
+            ..Options::default()
+        }
+    }
+
+    #[test]
+    fn a_wider_orifice_discharges_faster() {
+        let o = small();
+        let n = disks_for(o.fill, o.width);
+        let narrow = discharge(&o, 4.0, n, false).unwrap();
+        let wide = discharge(&o, 8.0, n, false).unwrap();
+        let ((w4, e4), (w8, e8)) = (narrow.rate(), wide.rate());
+        // Beverloo with k ≈ 1.5: (6.5/2.5)^{3/2} ≈ 4.2; ordered by more than both errors.
+        assert!(
+            w8 - w4 > 2.0 * (e4 + e8) && w8 > 1.5 * w4,
+            "{w4} ± {e4}, {w8} ± {e8}"
+        );
+    }
+
+    #[test]
+    fn a_settled_column_rests_on_floor_and_walls_and_the_walls_carry_part() {
+        // H = 2 w: Janssen with K μ_w ≈ 0.2 gives p/(ρ_b g H) = (1 − e^{−x})/x ≈ 0.75 at
+        // x = H/λ = 0.8; a floor carrying the whole weight (no wall friction transmitted)
+        // would fail the bound of 0.95.
+        let o = small();
+        let c = column(&o, disks_for(16.0, o.janssen_width)).unwrap();
+        // Statics (the column creeps on its receding floor, its inertia negligible): floor
+        // + side walls = weight, to the solver's tolerance (10⁻³ relative residual of the
+        // impulses; 10⁻² leaves room for the creep's accelerations).
+        assert!(((c.floor + c.sides) / c.weight - 1.0).abs() < 1e-2, "{c:?}");
+        assert!(
+            c.floor < 0.95 * c.weight && c.sides > 0.05 * c.weight,
+            "{c:?}"
+        );
+    }
+}
