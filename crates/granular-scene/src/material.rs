@@ -11,11 +11,12 @@ pub struct Material {
     restitution: Restitution,
     friction_static: Friction,
     friction_dynamic: Friction,
+    friction_rolling: Friction,
 }
 
 impl Material {
     /// A material with density ρ, Young's modulus E, Poisson ratio ν, normal restitution e and
-    /// no friction.
+    /// no friction (sliding or rolling).
     ///
     /// # Errors
     /// A [`ParameterError`] naming the first invalid value.
@@ -32,6 +33,7 @@ impl Material {
             restitution: Restitution::new(restitution)?,
             friction_static: Friction::new(0.0)?,
             friction_dynamic: Friction::new(0.0)?,
+            friction_rolling: Friction::new(0.0)?,
         })
     }
 
@@ -57,6 +59,28 @@ impl Material {
         }
         self.friction_static = s;
         self.friction_dynamic = d;
+        Ok(self)
+    }
+
+    /// With rolling friction μ_r ≥ 0: the rolling-resistance torque of a contact is
+    /// μ_r R* F_n (the constant directional torque, see the soft engine's
+    /// `RollingResistance`), so μ_r is the lever arm of the normal load over R*.
+    ///
+    /// ```
+    /// use granular_scene::Material;
+    /// let steel = Material::new(7800.0, 200e9, 0.3, 0.9)?.with_rolling_friction(0.01)?;
+    /// let rubber = Material::new(1100.0, 0.01e9, 0.49, 0.5)?.with_rolling_friction(0.04)?;
+    /// // Geometric mean, as for sliding friction: √(0.01 · 0.04) = 0.02.
+    /// assert!((steel.pair(&rubber).friction_rolling - 0.02).abs() < 1e-15);
+    /// assert_eq!(steel.against_rigid().friction_rolling, 0.01);
+    /// # Ok::<(), granular_core::ParameterError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// μ_r negative or not finite.
+    pub fn with_rolling_friction(mut self, mu_rolling: f64) -> Result<Self, ParameterError> {
+        self.friction_rolling =
+            Friction::new(mu_rolling).map_err(|e| rename(e, "rolling friction"))?;
         Ok(self)
     }
 
@@ -95,6 +119,11 @@ impl Material {
     pub fn friction_dynamic(&self) -> f64 {
         self.friction_dynamic.get()
     }
+    /// Rolling friction μ_r.
+    #[must_use]
+    pub fn friction_rolling(&self) -> f64 {
+        self.friction_rolling.get()
+    }
 
     /// The properties of a contact between `self` and `other` (see [`PairMaterial`]).
     #[must_use]
@@ -108,11 +137,12 @@ impl Material {
             restitution: (self.restitution() * other.restitution()).sqrt(),
             friction_static: (self.friction_static() * other.friction_static()).sqrt(),
             friction_dynamic: (self.friction_dynamic() * other.friction_dynamic()).sqrt(),
+            friction_rolling: (self.friction_rolling() * other.friction_rolling()).sqrt(),
         }
     }
 
     /// The properties of a contact between `self` and a rigid wall (E → ∞): E* = E/(1 − ν²),
-    /// G* = G/(2 − ν), and the material's own restitution and friction.
+    /// G* = G/(2 − ν), and the material's own restitution and friction (sliding and rolling).
     #[must_use]
     pub fn against_rigid(&self) -> PairMaterial {
         PairMaterial {
@@ -121,6 +151,7 @@ impl Material {
             restitution: self.restitution(),
             friction_static: self.friction_static(),
             friction_dynamic: self.friction_dynamic(),
+            friction_rolling: self.friction_rolling(),
         }
     }
 }
@@ -128,10 +159,12 @@ impl Material {
 /// Properties of a contact between two materials.
 ///
 /// Elastic moduli combine as Hertz and Mindlin require: 1/E* = (1−ν₁²)/E₁ + (1−ν₂²)/E₂ and
-/// 1/G* = (2−ν₁)/G₁ + (2−ν₂)/G₂. Restitution and friction are not material constants but pair
-/// properties; the rule here is the geometric mean, so a like pair gets the material's own
-/// value, and a frictionless (or perfectly plastic) partner makes the pair frictionless (or
-/// plastic). Users who measured pair values should set them directly in the engine's law.
+/// 1/G* = (2−ν₁)/G₁ + (2−ν₂)/G₂. Restitution and friction (sliding and rolling) are not
+/// material constants but pair properties; the rule here is the geometric mean for all of
+/// them, so a like pair gets the material's own value, and a frictionless (or perfectly
+/// plastic) partner makes the pair frictionless (or plastic). (LIGGGHTS asks for every pair's
+/// value; MercuryDPM's default species mixing takes the arithmetic mean.) Users who measured
+/// pair values set them per pair (`PairTable::set_pair`, the engines' pair-law overrides).
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct PairMaterial {
     /// E*.
@@ -144,6 +177,8 @@ pub struct PairMaterial {
     pub friction_static: f64,
     /// √(μ_d1 μ_d2).
     pub friction_dynamic: f64,
+    /// √(μ_r1 μ_r2).
+    pub friction_rolling: f64,
 }
 
 fn rename(e: ParameterError, name: &'static str) -> ParameterError {
@@ -186,5 +221,24 @@ mod tests {
         assert!(e.to_string().contains("0.5"), "{e}");
         assert!(Material::new(1.0, 1.0, 0.7, 0.5).is_err());
         assert!(Material::new(1.0, 1.0, 0.3, 1.5).is_err());
+        let e = m.with_rolling_friction(-0.1).unwrap_err();
+        assert!(e.to_string().contains("rolling friction"), "{e}");
+        assert!(m.with_rolling_friction(f64::NAN).is_err());
+    }
+
+    #[test]
+    #[allow(clippy::float_cmp)] // a default and a copied value: exact
+    fn rolling_friction_mixes_as_sliding_friction() {
+        let a = Material::new(1.0, 1.0, 0.3, 0.5).unwrap();
+        assert_eq!(a.friction_rolling(), 0.0);
+        let a = a.with_rolling_friction(0.09).unwrap();
+        let b = Material::new(1.0, 1.0, 0.3, 0.5)
+            .unwrap()
+            .with_rolling_friction(0.01)
+            .unwrap();
+        // √(0.09 · 0.01) = 0.03; a like pair and a rigid wall keep the material's own value.
+        assert!((a.pair(&b).friction_rolling - 0.03).abs() < 1e-16);
+        assert!((a.pair(&a).friction_rolling - 0.09).abs() < 1e-16);
+        assert_eq!(a.against_rigid().friction_rolling, 0.09);
     }
 }

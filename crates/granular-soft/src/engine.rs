@@ -258,6 +258,12 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             .into());
         }
         let laws = self.resolve_laws();
+        // A law with a neck acts up to that gap: the lists reach that much further.
+        let neck = if L::NECK {
+            laws.neck(max_r, self.scene.walls().len())
+        } else {
+            0.0
+        };
         // The floor of the approach speeds the step check assumes: the user's impact speed,
         // and a fall through one diameter under gravity.
         let fall = self
@@ -295,7 +301,8 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             torque: vec![zero_w; n],
             prev_force: vec![V::ZERO; n],
             prev_torque: vec![zero_w; n],
-            list: VerletList::new(skin, near_skin),
+            list: VerletList::new(skin + neck, near_skin + neck),
+            neck,
             surfaces,
             pistons,
             wall_lists: WallLists::new(),
@@ -408,6 +415,9 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     batch: Vec<Touch<V>>,
     // The radius and inverse mass of every particle when they are all alike (bitwise).
     uniform: Option<(f64, f64)>,
+    // The largest gap a law with a neck acts across (0 for other laws); the lists' skins
+    // include it.
+    neck: f64,
     // The least approach speed the step check assumes (the user's impact speed, a fall
     // through one diameter), and the fastest wall.
     impact_floor: f64,
@@ -473,6 +483,13 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
     /// Particles of one material run on one law, as fast as [`SoftEngine::builder`]; a
     /// mixture reads the law of each contact from the table.
     ///
+    /// Rolling friction: a scene whose materials have μ_r > 0
+    /// ([`Material::with_rolling_friction`](granular_scene::Material::with_rolling_friction))
+    /// needs a rule with rolling resistance
+    /// ([`RollingResistance::from_pair`](crate::law::RollingResistance::from_pair), e.g.
+    /// [`RollingResistance::hertz_mindlin`](crate::law::RollingResistance::hertz_mindlin));
+    /// scenes without it take the plain rule, and the engine then measures no relative spin.
+    ///
     /// ```
     /// use glam::DVec3;
     /// use granular_core::Spinning;
@@ -494,12 +511,31 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
     /// ```
     ///
     /// # Errors
-    /// The first error `rule` returns.
+    /// The first error `rule` returns; a material with rolling friction and a law without
+    /// rolling resistance, which would ignore it.
     pub fn from_materials(
         scene: Scene<V, S>,
         dt: f64,
         rule: impl FnMut(&PairMaterial) -> Result<L, ParameterError>,
     ) -> Result<SoftEngineBuilder<V, S, L, VelocityVerlet<V, S>>, SoftError> {
+        if !L::ROLLING
+            && let Some((k, m)) = scene
+                .materials()
+                .iter()
+                .enumerate()
+                .find(|(_, m)| m.friction_rolling() > 0.0)
+        {
+            // The law would drop the material's rolling friction silently.
+            return Err(ParameterError::Inconsistent {
+                what: format!(
+                    "material {k} has rolling friction μ_r = {} but the law has no rolling \
+                     resistance (wrap it in RollingResistance::from_pair, e.g. \
+                     RollingResistance::hertz_mindlin)",
+                    m.friction_rolling()
+                ),
+            }
+            .into());
+        }
         let tables = MaterialLaws::new(scene.materials(), rule)?;
         let mut builder = Self::builder(scene, tables.particles.get(0, 0).clone(), dt);
         builder.materials = Some(tables);
@@ -513,6 +549,36 @@ struct Laws<L> {
     mixed: Option<PairTable<L>>,
     material: Vec<MaterialId>,
     walls: WallLaws<L>,
+}
+
+impl<L> Laws<L> {
+    /// The largest neck of the laws over the pairs a scene of particles up to radius
+    /// `max_r` and `walls` walls can form: a neck grows with R*, which is at most max_r/2
+    /// between particles and max_r against a wall.
+    fn neck<V: ParryVector, S: Spin>(&self, max_r: f64, walls: usize) -> f64
+    where
+        L: ContactForce<V, S>,
+    {
+        let between = PairProperties::new(1.0, max_r, 1.0, max_r);
+        let at_wall = PairProperties::wall(1.0, max_r);
+        let particles = match &self.mixed {
+            Some(table) => table.iter().map(|l| l.neck(&between)).fold(0.0, f64::max),
+            None => self.law.neck(&between),
+        };
+        let materials = self
+            .material
+            .iter()
+            .copied()
+            .max()
+            .map_or(1, |m| m as usize + 1);
+        let mut wall = 0.0f64;
+        for w in 0..walls {
+            for m in 0..materials {
+                wall = wall.max(self.walls.get(w, m as MaterialId).neck(&at_wall));
+            }
+        }
+        particles.max(wall)
+    }
 }
 
 fn not_from_materials() -> SoftError {
@@ -694,6 +760,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             inv_mass: &self.inv_mass[..n],
             uniform: self.uniform,
             material: &self.material,
+            neck: self.neck,
         };
         contacts::contacts(
             &columns,
@@ -1033,6 +1100,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             inv_mass: &self.inv_mass[..n],
             uniform: self.uniform,
             material: &self.material,
+            neck: self.neck,
         };
         let mut sums = Sums {
             force: &mut self.force[..n],
@@ -1061,7 +1129,10 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 let i = lists.particle[q] as usize;
                 let ri = self.radius[i];
                 let c = surface.contact(self.x[i], ri, t);
-                if c.gap > 0.0 {
+                // A law with a neck sees the gaps it may act across; it knows from its
+                // history whether the particle is joined to the wall.
+                let reach = if L::NECK { self.neck } else { 0.0 };
+                if c.gap > reach {
                     if has_history {
                         lists.history[q] = L::History::default();
                     }

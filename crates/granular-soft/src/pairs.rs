@@ -53,6 +53,8 @@ pub(crate) struct Columns<'a, V: Vector, S: Spin> {
     /// The material of each particle (of the same length as the others when the particles
     /// are a mixture, else empty).
     pub(crate) material: &'a [MaterialId],
+    /// The gap up to which a law with a neck acts (see [`ContactForce::NECK`]).
+    pub(crate) neck: f64,
 }
 
 /// The columns the contact forces add into.
@@ -149,6 +151,9 @@ where
             } else {
                 radius[i as usize] + radius[j as usize]
             };
+            // A law with a neck is handed every pair within it (its history knows which
+            // are joined); the test folds away for other laws.
+            let reach = if L::NECK { reach + c.neck } else { reach };
             let r2 = d.length_squared();
             // Exactly touching counts as contact (θ(0) = 1): a collision that starts on a
             // step then feels its dashpot from the start. (A NaN separation touches nothing;

@@ -74,6 +74,7 @@ impl<V: Vector, S: Spin, L: ContactForce<V, S>> ContactForce<V, S> for ConstantP
     type History = L::History;
     const TANGENTIAL: bool = L::TANGENTIAL;
     const ROLLING: bool = L::ROLLING;
+    const NECK: bool = L::NECK;
 
     #[inline(always)]
     fn force(&self, c: &Kinematics<V>, h: &mut L::History, dt: f64) -> Response<V> {
@@ -93,6 +94,10 @@ impl<V: Vector, S: Spin, L: ContactForce<V, S>> ContactForce<V, S> for ConstantP
     /// The springs of `L`: a constant pull has none.
     fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
         self.law.stiffness(overlap, pair)
+    }
+
+    fn neck(&self, pair: &PairProperties) -> f64 {
+        self.law.neck(pair)
     }
 
     #[inline]

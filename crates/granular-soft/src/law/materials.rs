@@ -9,7 +9,10 @@
 use granular_core::ParameterError;
 use granular_scene::PairMaterial;
 
-use super::{CundallStrack, DampedHertz, Frictional, HertzKuwabaraKono, TangentialStiffness};
+use super::{
+    CundallStrack, DampedHertz, Frictional, HertzKuwabaraKono, RollingResistance,
+    TangentialStiffness,
+};
 
 impl CundallStrack {
     /// Mindlin's no-slip stiffness k_t = 8 G* √(R* ξ) with the pair's G*, and its μ_s, μ_d;
@@ -78,6 +81,40 @@ impl Frictional<HertzKuwabaraKono> {
             HertzKuwabaraKono::from_pair(pair, dissipative_time)?,
             CundallStrack::mindlin(pair)?,
         ))
+    }
+}
+
+impl<L> RollingResistance<L> {
+    /// `law` with the constant directional rolling torque of the pair's rolling friction
+    /// μ_r (the geometric mean of the two materials', see
+    /// [`PairMaterial`]).
+    ///
+    /// # Errors
+    /// Never for a pair of validated materials; kept fallible for hand-made pairs.
+    pub fn from_pair(law: L, pair: &PairMaterial) -> Result<Self, ParameterError> {
+        Self::constant_torque(law, pair.friction_rolling)
+    }
+}
+
+impl RollingResistance<Frictional<DampedHertz>> {
+    /// Hertz–Mindlin ([`Frictional::hertz_mindlin`]) with the rolling resistance of the
+    /// pair's μ_r: the rule for materials with rolling friction.
+    ///
+    /// ```
+    /// use granular_scene::Material;
+    /// use granular_soft::law::RollingResistance;
+    /// let steel = Material::new(7800.0, 200e9, 0.3, 0.9)?
+    ///     .with_friction(0.5, 0.4)?
+    ///     .with_rolling_friction(0.01)?;
+    /// let law = RollingResistance::hertz_mindlin(&steel.against_rigid())?;
+    /// assert_eq!(law.coefficient(), 0.01);
+    /// # Ok::<(), granular_core::ParameterError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// As [`Frictional::hertz_mindlin`].
+    pub fn hertz_mindlin(pair: &PairMaterial) -> Result<Self, ParameterError> {
+        Self::from_pair(Frictional::hertz_mindlin(pair)?, pair)
     }
 }
 

@@ -6,6 +6,8 @@
 //! - [`HertzKuwabaraKono`]: F = A ξ^{3/2} + B √ξ ξ̇ (clipped at zero);
 //! - [`DampedHertz`]: Hertz with the dashpot of Tsuji et al. that gives a chosen restitution;
 //! - [`ConstantPull`]: any law plus the constant DMT adhesion 2π w R* while in contact;
+//! - [`Jkr`]: the JKR force of adhesive elastic spheres, with the neck that holds them to a
+//!   negative overlap and pulls off at (3/2) π w R*;
 //! - [`Frictional`]: any normal law plus the [`CundallStrack`] tangential spring with a
 //!   Coulomb cap (μ_s sticking, μ_d sliding);
 //! - [`RollingResistance`]: any law of spinning bodies plus a rolling-resistance torque
@@ -22,6 +24,7 @@
 mod cohesion;
 mod damped_hertz;
 mod hertz;
+mod jkr;
 mod linear;
 mod materials;
 mod rolling;
@@ -33,6 +36,7 @@ pub use hertz::{
     HERTZ_TIME_FACTOR, Hertz, HertzKuwabaraKono, viscoelastic_restitution,
     viscoelastic_restitution_series,
 };
+pub use jkr::{Jkr, NeckHistory};
 pub use linear::{LinearSpringDashpot, LinearVariant, clipped_restitution_and_time};
 pub use rolling::RollingResistance;
 pub use tangential::{CundallStrack, Frictional, TangentialHistory, TangentialStiffness};
@@ -179,6 +183,10 @@ pub trait ContactForce<V: Vector, S: Spin>: Clone + core::fmt::Debug + Send + Sy
     /// Whether the law resists rolling (the engine then measures the relative spin and
     /// applies [`Response::rolling_torque`]). Off unless a law says otherwise.
     const ROLLING: bool = false;
+    /// Whether the law acts at negative overlap through a neck ([`neck`](Self::neck)), as
+    /// adhesion of JKR type does. Off unless a law says otherwise; the pair pass then
+    /// measures contact against the sum of the radii alone.
+    const NECK: bool = false;
 
     /// The force on the first body; updates the contact's history over the step `dt`.
     fn force(&self, contact: &Kinematics<V>, history: &mut Self::History, dt: f64) -> Response<V>;
@@ -196,6 +204,16 @@ pub trait ContactForce<V: Vector, S: Spin>: Clone + core::fmt::Debug + Send + Sy
     /// tangential spring would be integrated with a step too large for it, silently.
     #[must_use]
     fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness;
+
+    /// The largest gap (negative overlap) at which a contact of `pair` still carries force,
+    /// for laws with [`NECK`](Self::NECK); the engine widens its neighbour lists by the
+    /// largest over its pairs and hands the law every pair within it. The law keeps in its
+    /// history whether the pair is joined. Zero by default.
+    #[must_use]
+    fn neck(&self, pair: &PairProperties) -> f64 {
+        let _ = pair;
+        0.0
+    }
 
     /// The history as seen with the two bodies in the other order. The engine renumbers its
     /// particles in space now and then, and a pair's first body may become its second.

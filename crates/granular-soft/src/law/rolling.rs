@@ -69,6 +69,7 @@ impl<V: Vector, L: ContactForce<V, Spinning>> ContactForce<V, Spinning> for Roll
     type History = L::History;
     const TANGENTIAL: bool = L::TANGENTIAL;
     const ROLLING: bool = true;
+    const NECK: bool = L::NECK;
 
     #[inline(always)]
     fn force(&self, c: &Kinematics<V>, h: &mut L::History, dt: f64) -> Response<V> {
@@ -97,6 +98,10 @@ impl<V: Vector, L: ContactForce<V, Spinning>> ContactForce<V, Spinning> for Roll
     /// The springs of the wrapped law: the constant torque has none.
     fn stiffness(&self, overlap: f64, pair: &PairProperties) -> Stiffness {
         self.law.stiffness(overlap, pair)
+    }
+
+    fn neck(&self, pair: &PairProperties) -> f64 {
+        self.law.neck(pair)
     }
 
     #[inline]
