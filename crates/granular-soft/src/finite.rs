@@ -1,8 +1,10 @@
 //! Finiteness of the state columns, checked once per step.
 //!
-//! The fast test adds `x · 0` over a column: zero for finite entries, NaN as soon as one is
-//! infinite or NaN. It vectorises and costs a few instructions per particle; only when it
-//! fails does a second pass find the first bad particle.
+//! The fast test sums a column: the sum is finite when every entry is (a NaN or an infinity
+//! makes it NaN or infinite, and nothing turns either back into a finite number). A sum of
+//! finite entries that overflows only sends the check to its second pass, which looks for
+//! the first bad particle and, finding none, reports none. One addition per component and
+//! no multiply per entry.
 
 use granular_core::{Angular, Spin, Vector};
 
@@ -11,9 +13,9 @@ use granular_core::{Angular, Spin, Vector};
 fn vectors_finite<V: Vector>(column: &[V]) -> bool {
     let mut acc = V::ZERO;
     for &c in column {
-        acc += c * 0.0;
+        acc += c;
     }
-    acc.length_squared() == 0.0
+    acc.is_finite()
 }
 
 /// Whether every entry of a column of angular quantities is finite.
@@ -21,9 +23,9 @@ fn vectors_finite<V: Vector>(column: &[V]) -> bool {
 fn angulars_finite<A: Angular>(column: impl Iterator<Item = A>) -> bool {
     let mut acc = A::ZERO;
     for c in column {
-        acc += c * 0.0;
+        acc += c;
     }
-    acc.length_squared() == 0.0
+    acc.is_finite()
 }
 
 /// The state columns of a step, all in the engine's numbering.
@@ -47,10 +49,7 @@ impl<V: Vector, S: Spin> StateColumns<'_, V, S> {
             return None;
         }
         let bad_v = |c: &[V]| c.iter().position(|p| !p.is_finite());
-        let bad_w = |c: &[S::Omega<V>]| {
-            c.iter()
-                .position(|w| !angulars_finite(core::iter::once(omega(w))))
-        };
+        let bad_w = |c: &[S::Omega<V>]| c.iter().position(|w| !omega(w).is_finite());
         let mut found: Option<(usize, &'static str)> = None;
         let mut keep = |hit: Option<usize>, what: &'static str| {
             if let Some(i) = hit

@@ -160,21 +160,20 @@ impl<V: Vector, N: NormalLaw> ContactForce<V, Spinning> for Frictional<N> {
         // the grid of doubles near 1 would repeat the same rounding step after step at a
         // steady turn, a bias of up to 10⁻¹⁶ per step — and costs no square root. 1/|f|²
         // depends on the history alone, so its division does not wait for the normal.
+        // A new or unturned spring (f·n = 0) gets q = 0 and keeps f exactly; the floor on
+        // |f|² keeps q finite for a zero spring, so no branch tests for either.
         let mut spring = h.spring;
-        let inv_old = 1.0 / spring.length_squared();
+        let inv_old = 1.0 / spring.length_squared().max(f64::MIN_POSITIVE);
         let along = spring.dot(n);
         spring -= n * along;
-        if along != 0.0 {
-            // along ≠ 0 implies |f| > 0: inv_old is finite here.
-            let q = along * along * inv_old;
-            spring = if q < 1e-4 {
-                spring + spring * (q * (0.5 + q * (0.375 + q * 0.3125)))
-            } else if q < 1.0 {
-                spring * (1.0 / (1.0 - q).sqrt())
-            } else {
-                V::ZERO
-            };
-        }
+        let q = along * along * inv_old;
+        spring = if q < 1e-4 {
+            spring + spring * (q * (0.5 + q * (0.375 + q * 0.3125)))
+        } else if q < 1.0 {
+            spring * (1.0 / (1.0 - q).sqrt())
+        } else {
+            V::ZERO
+        };
         let g = c.tangential_velocity;
         spring -= g * (t.stiffness_at(c.overlap, &c.pair) * dt);
         let gamma = t.damping + t.damping_per_mass * c.pair.effective_mass;
