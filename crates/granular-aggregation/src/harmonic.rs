@@ -1,5 +1,5 @@
 //! Exact first-hitting laws of Brownian motion that let a walker come back from far away in
-//! one move instead of being killed (REFERENCES §5, derived in docs/theory.md).
+//! one move instead of being killed (docs/references.md §5, derived in docs/theory.md).
 //!
 //! - 2D, circle of radius R seen from distance r > R: the walker surely hits it, at an angle
 //!   θ from its own direction distributed by the exterior Poisson kernel

@@ -1,6 +1,6 @@
 //! Box counting: the number N(ℓ) of boxes of side ℓ that hold mass, N(ℓ) ~ ℓ^−D.
 //!
-//! The faults this avoids (REFERENCES §6): boxes are counted where the *mass* is, never on a
+//! The faults this avoids (docs/references.md §6): boxes are counted where the *mass* is, never on a
 //! boundary; the grid is aligned with the set (laid in the frame of the set's minimal
 //! bounding box, box sides divide the set size, and one grid starts at the box's lower
 //! corner), so a filled square gives exactly m² boxes at ℓ = L/m however it is turned;

@@ -10,7 +10,7 @@ use crate::estimator::Estimator;
 ///
 /// One fit's standard error says how straight one set's log–log plot is; the scatter
 /// between realisations (clusters grown with different seeds) says how far a single
-/// measurement may be from the ensemble's dimension. REFERENCES §6 asks for the latter.
+/// measurement may be from the ensemble's dimension. docs/references.md §6 asks for the latter.
 ///
 /// ```
 /// use granular_fractal::{BoxCounting, Ensemble, test_fractals};

@@ -755,7 +755,7 @@ mod tests {
     #[test]
     fn delta_rule_series_is_the_geometric_series_cut_at_delta() {
         // e = 0.5, δ = 10⁻⁶ h: apexes h/4^k, the last above δ is k = 9 (4⁻⁹ = 3.8·10⁻⁶,
-        // 4⁻¹⁰ = 9.5·10⁻⁷), so rest comes at bounce 10: t₀(1 + 2(1 − 2⁻⁹)) (REFERENCES §2).
+        // 4⁻¹⁰ = 9.5·10⁻⁷), so rest comes at bounce 10: t₀(1 + 2(1 − 2⁻⁹)) (docs/references.md §2).
         let o = Options {
             e: 0.5,
             ..Options::default()

@@ -4,7 +4,7 @@
 //! A periodic box of n disks of unit diameter and mass at packing fraction η, temperature
 //! T₀ = 1, restitution e: while the gas stays homogeneous, T(t) = T₀/(1 + t/t₀)² with
 //! 1/t₀ = (1 − e²) ω_E(T₀)/(2d) and the Enskog collision frequency
-//! ω_E = 2n(1 − 7η/16)/(1 − η)² √(πT) in 2D (REFERENCES §2). The same initial gas (random
+//! ω_E = 2n(1 − 7η/16)/(1 − η)² √(πT) in 2D (docs/references.md §2). The same initial gas (random
 //! sequential addition, Maxwell–Boltzmann velocities) runs event-driven, soft (tensile
 //! linear spring–dashpot with exact e, contact time a fraction of the mean free time) and
 //! by contact dynamics (Moreau–Jean with Newton's law); each is sampled at logarithmically
@@ -391,7 +391,7 @@ mod tests {
 
     #[test]
     fn three_methods_follow_haff_early_on() {
-        // 500 disks to a quarter of Haff's time: T/T₀ = 0.64 by Haff's law (REFERENCES §2);
+        // 500 disks to a quarter of Haff's time: T/T₀ = 0.64 by Haff's law (docs/references.md §2);
         // the event-driven gas within 3 %, soft and contact dynamics within 3 % of it.
         let o = Options::tour();
         let (gas, outcomes) = all_methods(&o).unwrap();

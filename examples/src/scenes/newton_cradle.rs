@@ -590,11 +590,11 @@ mod tests {
         };
         let r = solve(&o).unwrap();
         let v = o.speed;
-        // Sequential binary collisions, e = 1: (0, 0, v) (REFERENCES §2).
+        // Sequential binary collisions, e = 1: (0, 0, v) (docs/references.md §2).
         let ed = velocities(&r, "event_driven");
         assert!(ed[0].abs() < 1e-12 && ed[1].abs() < 1e-12 && (ed[2] - v).abs() < 1e-12);
         // Simultaneous Newton law: the ball against a rigid block of two,
-        // (−1/3, 2/3, 2/3) v (REFERENCES §2), to the solver tolerance.
+        // (−1/3, 2/3, 2/3) v (docs/references.md §2), to the solver tolerance.
         let cd = velocities(&r, "contact_dynamics");
         for (a, b) in cd.iter().zip([-1.0 / 3.0, 2.0 / 3.0, 2.0 / 3.0]) {
             assert!((a - b * v).abs() < 1e-10 * v, "{cd:?}");

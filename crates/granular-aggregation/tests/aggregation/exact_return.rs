@@ -1,4 +1,4 @@
-//! Exact return of far walkers (REFERENCES §5): samples of the return laws against the
+//! Exact return of far walkers (docs/references.md §5): samples of the return laws against the
 //! exterior Poisson kernel of the circle, the 3D hitting probability R/r and hitting-angle
 //! density ∝ (a − b cos θ)^(−3/2), and the half-space laws of deposition.
 //!

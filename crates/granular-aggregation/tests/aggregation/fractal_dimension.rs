@@ -1,8 +1,8 @@
 //! Fractal dimension from the radius of gyration over growth order, R_g(N) ~ N^{1/D},
 //! fitted per cluster and averaged over an ensemble; the quoted error is the standard
-//! error from the scatter between clusters (REFERENCES §6).
+//! error from the scatter between clusters (docs/references.md §6).
 //!
-//! References (REFERENCES §5): 2D off-lattice DLA D = 1.71 ± 0.01 (Tolman & Meakin
+//! References (docs/references.md §5): 2D off-lattice DLA D = 1.71 ± 0.01 (Tolman & Meakin
 //! 1.715 ± 0.004), 3D ≈ 2.50, the square lattice 1.71 while small, Eden growth 2, the
 //! dielectric breakdown model from 2 (η = 0) through 1.7 (η = 1) towards 1 (η ≥ 4).
 //! Tolerances as asked by the issue; sizes chosen so that the standard error is at most a

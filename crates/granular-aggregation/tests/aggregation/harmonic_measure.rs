@@ -1,5 +1,5 @@
 //! The growth-probability (harmonic) measure of grown off-lattice clusters, sampled by
-//! probe walkers of the growth loop, against two exact facts (REFERENCES §5):
+//! probe walkers of the growth loop, against two exact facts (docs/references.md §5):
 //!
 //! - Makarov's theorem: the harmonic measure of a planar boundary has information
 //!   dimension D_1 = 1 exactly. Measured here from the entropy S = −Σ p_i ln p_i of the
@@ -76,7 +76,7 @@ fn information_dimension_of_the_harmonic_measure_is_one() {
     );
     assert!(se < 0.04, "D_1 = {d} ± {se}: too noisy to test");
     assert!((d - 1.0).abs() < 3.0 * se, "D_1 = {d} ± {se}");
-    // Halsey's electrostatic scaling law τ(3) = 2D_3 = D, with D = 1.71 (REFERENCES §5):
+    // Halsey's electrostatic scaling law τ(3) = 2D_3 = D, with D = 1.71 (docs/references.md §5):
     // the same three standard errors, the tips' large probabilities being well sampled.
     assert!(se3 < 0.08, "D_3 = {e} ± {se3}: too noisy to test");
     assert!((e - 0.855).abs() < 3.0 * se3, "D_3 = {e} ± {se3}");

@@ -1,6 +1,6 @@
 //! Rigid-limit oblique impact of a sphere (or disk, or shell) on a fixed wall under
 //! Walton's Coulomb law with β₀ = 0, against rigid-body impact theory (Maw, Barber &
-//! Fawcett 1976; the rigid limits quoted in REFERENCES §3 and used by Chung & Ooi 2011):
+//! Fawcett 1976; the rigid limits quoted in docs/references.md §3 and used by Chung & Ooi 2011):
 //!
 //! - gross sliding (V_t/V_n ≥ (1 + 1/q) μ (1 + e)): V_t' = V_t − μ(1+e)V_n and
 //!   Δω = μ(1+e)V_n/(q a), i.e. (5/2)μ(1+e)V_n/a for a solid sphere;

@@ -128,7 +128,7 @@ fn series_is_universal_in_beta_v_to_the_one_fifth() {
 
 #[test]
 fn prefactor_three_halves_to_three_fifths_is_seventeen_percent_off() {
-    // The slip REFERENCES §1 warns of: (3/2)^{3/5} A ρ^{2/5} in place of (3/2) A ρ^{2/5}.
+    // The slip docs/references.md §1 warns of: (3/2)^{3/5} A ρ^{2/5} in place of (3/2) A ρ^{2/5}.
     let (x, v) = (0.01, 1.0);
     let a = a_for(x, v);
     let one_minus_e = 1.0 - integrate(v, a, End::Overlap);

@@ -3,7 +3,7 @@
 //!
 //! References: a disk (q = 1/2) on an incline of angle θ rolls without slipping at
 //! a = g sin θ/(1 + q) when tan θ ≤ μ(1 + q)/q, and slides at a = g(sin θ − μ cos θ) otherwise
-//! (REFERENCES §4, as `incline.rs`); a Newton impact with restitution e reverses the normal
+//! (docs/references.md §4, as `incline.rs`); a Newton impact with restitution e reverses the normal
 //! relative velocity times e.
 
 use granular_contact::{ContactDynamics, PairwiseFrictional, Settings};

@@ -1283,7 +1283,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let (states, out): (&[State<V>], &mut [(u32, Quadratic)]) = (state, touching);
         // Touch every neighbour's state first: a short loop of independent loads puts all
         // their cache misses in flight at once, where the long loop below would have only
-        // the few of its iterations that fit in the reorder window.
+        // the few of its iterations that fit in the reorder window. Measured side by side:
+        // 1.03–1.06× at N = 32 000 and 1.28× at N = 97 556, for +325 instructions per
+        // collision.
         let mut touched = 0.0;
         for &j in near {
             touched += states[j as usize].t;
@@ -1479,7 +1481,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     fn process(&mut self, i: usize) -> Result<EventKind, EventsError> {
         if let Some(next) = self.queue.likely_next() {
             // Start loading the records of the next event now: their misses then overlap
-            // with this event's work instead of opening the next one.
+            // with this event's work instead of opening the next one. Measured side by side:
+            // 1.035× at N = 32 000, 1.043× at N = 97 556.
             core::hint::black_box(self.agenda[next].time + self.state[next].t);
         }
         let slot = self.agenda[i].slot();

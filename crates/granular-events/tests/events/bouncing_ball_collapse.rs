@@ -1,5 +1,5 @@
 //! A ball bouncing on a floor with constant restitution: infinitely many bounces before
-//! t_tot = √(2h/g)(1+e)/(1−e) (REFERENCES §2).
+//! t_tot = √(2h/g)(1+e)/(1−e) (docs/references.md §2).
 
 use glam::DVec2;
 use granular_collision::PerfectSlip;

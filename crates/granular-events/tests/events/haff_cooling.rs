@@ -1,5 +1,5 @@
 //! Homogeneous cooling of a dilute inelastic gas: Haff's law T(t) = T₀/(1 + t/t₀)² with
-//! 1/t₀ = (1 − e²) ω_E(T₀)/(2d) and the Enskog collision frequency (REFERENCES §2).
+//! 1/t₀ = (1 − e²) ω_E(T₀)/(2d) and the Enskog collision frequency (docs/references.md §2).
 
 use crate::common;
 

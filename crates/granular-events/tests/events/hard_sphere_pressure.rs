@@ -45,7 +45,7 @@ fn compressibility<V: ParryVector>(
 
 #[test]
 fn hard_spheres_pressure_at_density_one_half() {
-    // REFERENCES §2: P = 1.6347 at ρσ³ = 0.5, kT = 1 (Hansen-Goos); Z = P/ρ.
+    // docs/references.md §2: P = 1.6347 at ρσ³ = 0.5, kT = 1 (Hansen-Goos); Z = P/ρ.
     let rho: f64 = 0.5;
     let eta = core::f64::consts::PI / 6.0 * rho;
     let z = compressibility::<DVec3>(1372, eta, 20.0, 1_500_000, 3);

@@ -1,4 +1,4 @@
-//! McNamara & Young's three particles on a line: collapse iff r < 7 − 4√3 (REFERENCES §2).
+//! McNamara & Young's three particles on a line: collapse iff r < 7 − 4√3 (docs/references.md §2).
 
 use glam::DVec2;
 use granular_collision::PerfectSlip;

@@ -1,5 +1,5 @@
 //! Newton's cradle of three touching balls, e = 1: sequential binary collisions give
-//! v = (0, 0, 1) (REFERENCES §2; a simultaneous solve would give (−1/3, 2/3, 2/3)).
+//! v = (0, 0, 1) (docs/references.md §2; a simultaneous solve would give (−1/3, 2/3, 2/3)).
 
 use glam::{DVec2, DVec3};
 use granular_collision::PerfectSlip;

@@ -1,4 +1,4 @@
-//! Point sets of exact dimension: the deterministic fractals of REFERENCES §6, a random
+//! Point sets of exact dimension: the deterministic fractals of docs/references.md §6, a random
 //! Cantor dust, and a line, square and cube.
 //!
 //! Each set at depth k is the image of one point (the centre of the initial cell, of unit

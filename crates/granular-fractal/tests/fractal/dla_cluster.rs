@@ -1,5 +1,5 @@
 //! Every estimator on off-lattice DLA clusters from granular-aggregation: D = 1.71 ± 0.04
-//! (REFERENCES §5: 1.71 ± 0.01 accepted, Tolman–Meakin 1.715 ± 0.004).
+//! (docs/references.md §5: 1.71 ± 0.01 accepted, Tolman–Meakin 1.715 ± 0.004).
 //!
 //! The error bar is the honest one: the scatter between independent clusters (an ensemble),
 //! not the regression error of one fit.
@@ -37,7 +37,7 @@ fn check(name: &str, ensemble: &Ensemble) {
 fn every_estimator_reads_dla_dimension() {
     let sets = clusters();
     // DLA's local slopes creep up towards 1.71 from below over the first decade of scales
-    // (the slow crossover REFERENCES §5 warns of), so the lower cut-off is 8 particle sizes:
+    // (the slow crossover docs/references.md §5 warns of), so the lower cut-off is 8 particle sizes:
     // at 4 the three mass methods read 1.66–1.67 on clusters of 10⁵, at 16 too few scales
     // remain below 0.3 of the cluster size and the sandbox scatter doubles.
     let scales = Scales::new(Cutoff::ParticleSizes(8.0), Cutoff::SetFraction(0.3), 16).unwrap();

@@ -1,5 +1,5 @@
 //! The full matrix of estimator × test fractal against the exact similarity dimensions of
-//! REFERENCES §6, on sets of at least 10^5 points: ±0.03 on the fractals, ±0.02 on the
+//! docs/references.md §6, on sets of at least 10^5 points: ±0.03 on the fractals, ±0.02 on the
 //! line, filled square and filled cube (which catch boundary counting and misaligned grids).
 //!
 //! Every cell uses the estimator's defaults except where a physically argued setting is

@@ -197,7 +197,7 @@ impl NormalLaw for HertzKuwabaraKono {
 }
 
 /// The series e = 1 − C₁ κ + C₂ κ² (C₁ = 1.15344, C₂ = 0.79826) for the restitution of
-/// viscoelastic spheres at dissipation κ = β v^{1/5} (REFERENCES §1; Schwager & Pöschel).
+/// viscoelastic spheres at dissipation κ = β v^{1/5} (docs/references.md §1; Schwager & Pöschel).
 #[must_use]
 pub fn viscoelastic_restitution_series(kappa: f64) -> f64 {
     1.0 - 1.15344 * kappa + 0.79826 * kappa * kappa
@@ -278,14 +278,14 @@ mod tests {
 
     #[test]
     fn time_factor_matches_the_common_prefactor() {
-        // REFERENCES §3: t_c = 2.868 (m*²/(R* E*² v))^{1/5}; with ξ_max substituted our
+        // docs/references.md §3: t_c = 2.868 (m*²/(R* E*² v))^{1/5}; with ξ_max substituted our
         // factor gives 2.9433 (15/16)^{2/5} = 2.8683.
         assert!((HERTZ_TIME_FACTOR * (15.0f64 / 16.0).powf(0.4) - 2.868).abs() < 5e-4);
     }
 
     #[test]
     fn elastic_collision_energy_balance() {
-        // ½ m* v² = (2/5) F_max ξ_max (REFERENCES §3).
+        // ½ m* v² = (2/5) F_max ξ_max (docs/references.md §3).
         let law = Hertz::new(2e9).unwrap();
         let pair = PairProperties::new(0.3, 0.02, 0.5, 0.03);
         let v = 1.7;

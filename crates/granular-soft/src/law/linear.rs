@@ -236,7 +236,7 @@ impl NormalLaw for LinearSpringDashpot {
 /// the force k x + γ ẋ vanishes, where the clipped contact lets go:
 /// tan ωt = −2ζω₀ω/(ω₀² − 2ζ²ω₀²); e = −ẋ/v there. For ζ > 1 the roots λ± = −ζω₀ ± ω₀√(ζ²−1)
 /// give λ₋² e^{λ₋t} = λ₊² e^{λ₊t}, and ζ = 1 gives ω₀ t = 2, e = e⁻². Reproduces the
-/// realised e that REFERENCES §3 quotes (0.2 → 0.325, 0.5 → 0.550, 0.9 → 0.902).
+/// realised e that docs/references.md §3 quotes (0.2 → 0.325, 0.5 → 0.550, 0.9 → 0.902).
 #[must_use]
 pub fn clipped_restitution_and_time(zeta: f64) -> (f64, f64) {
     let z = zeta.max(0.0);
@@ -293,7 +293,7 @@ mod tests {
 
     #[test]
     fn clipped_restitution_matches_the_quoted_values() {
-        // REFERENCES §3: a tensile law designed for e = 0.2, 0.5, 0.8, 0.9 realises
+        // docs/references.md §3: a tensile law designed for e = 0.2, 0.5, 0.8, 0.9 realises
         // 0.325, 0.550, 0.808, 0.902 once clipped (three digits quoted).
         for (e, clipped) in [(0.2, 0.325), (0.5, 0.550), (0.8, 0.808), (0.9, 0.902)] {
             let got = clipped_restitution_and_time(tensile_zeta(e)).0;
@@ -334,7 +334,7 @@ mod tests {
     #[test]
     fn stiffness_and_restitution_give_the_tensile_formulas() {
         // k = 1e4, m* = 0.25, e = 0.3: ω₀ = 200, ζ = −ln e/√(π² + ln² e),
-        // t_c = π/(ω₀ √(1 − ζ²)) (REFERENCES §3).
+        // t_c = π/(ω₀ √(1 − ζ²)) (docs/references.md §3).
         let zeta = tensile_zeta(0.3);
         let law =
             LinearSpringDashpot::from_stiffness(1e4, 0.3, 0.25, LinearVariant::Tensile).unwrap();

@@ -1,4 +1,4 @@
-//! Chung & Ooi (2011) benchmark tests at particle-impact level (REFERENCES §3).
+//! Chung & Ooi (2011) benchmark tests at particle-impact level (docs/references.md §3).
 //!
 //! Tests 1–2: Hertz elastic normal impacts against the tabulated F_max, ξ_max, t_c (1 %).
 //! Test 3: e_out against e_in with the Kuwabara–Kono law fitted at the impact speed (2 %).
@@ -120,7 +120,7 @@ fn frictional(
 fn test4_oblique_impact_gross_sliding() {
     // Al oxide sphere on an Al alloy plane, μ = 0.092, e = 0.98, |v| = 3.9 m/s. Gross sliding
     // for tan θ ≥ 3.5 μ (1 + e), θ ≥ 32.5°: then V_t' = V_t − μ(1+e)V_n and
-    // ω' = (5/2) μ (1+e) V_n / a (REFERENCES §3, rigid limit).
+    // ω' = (5/2) μ (1+e) V_n / a (docs/references.md §3, rigid limit).
     let sphere = Material::new(4000.0, 380e9, 0.23, 0.98).unwrap();
     let plane = Material::new(2699.0, 70e9, 0.33, 0.98).unwrap();
     let (mu, e, speed) = (0.092, 0.98, 3.9);

@@ -77,7 +77,7 @@ fn total_energy(b: &Body, v: DVec3, w: DVec3) -> f64 {
 #[test]
 fn grazing_frictional_wall_impact_gains_no_energy() {
     // A sphere hits a plane at 76° from the normal with μ = 0.5 and an elastic normal law:
-    // friction can only take energy (REFERENCES §3: one code gained +34 % here).
+    // friction can only take energy (docs/references.md §3: one code gained +34 % here).
     let a = 0.01;
     let speed = 1.0;
     let th = 76f64.to_radians();

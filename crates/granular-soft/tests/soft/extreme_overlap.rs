@@ -1,4 +1,4 @@
-//! A small particle entirely inside a large one (REFERENCES §3, hard cases): the force stays
+//! A small particle entirely inside a large one (docs/references.md §3, hard cases): the force stays
 //! finite and repulsive, action equals reaction, and the expelled particle carries away no
 //! more energy than the compressed spring held.
 

@@ -1,4 +1,4 @@
-//! Linear spring–dashpot collisions against the analytic e_n and t_c (REFERENCES §3):
+//! Linear spring–dashpot collisions against the analytic e_n and t_c (docs/references.md §3):
 //! tensile e = exp(−πζ/√(1−ζ²)), t_c = π/(ω₀√(1−ζ²)); clipped from the closed-form
 //! force-free end of contact.
 

@@ -1,5 +1,5 @@
 //! Velocity-dependent restitution of viscoelastic (Hertz–Kuwabara–Kono) spheres: simulated
-//! e(v) against the series 1 − C₁ κ + C₂ κ² (κ = β v^{1/5}, REFERENCES §1) at small
+//! e(v) against the series 1 − C₁ κ + C₂ κ² (κ = β v^{1/5}, docs/references.md §1) at small
 //! dissipation, within 10⁻³.
 
 use glam::DVec3;
