@@ -314,8 +314,10 @@ fn run_contact(
     let (mut steps, mut iterations, mut sweeps, mut unconverged) = (0usize, 0usize, 0usize, 0);
     let (mut peak, mut penetration, mut solver_penetration) = (0.0f64, 0.0f64, 0.0f64);
     let mut energy = 0.0;
+    let bar = crate::progress::TimeBar::new(options.t_max, "contact pile");
     while engine.time() < options.t_max {
         let r = engine.step()?;
+        bar.set(engine.time());
         steps += 1;
         iterations += r.iterations;
         sweeps += r.correction_sweeps;
@@ -343,6 +345,7 @@ fn run_contact(
             break;
         }
     }
+    bar.finish();
     let seconds = started.elapsed().as_secs_f64();
     let last = engine.last_step();
     let heap = finish(
@@ -415,9 +418,11 @@ fn run_soft(
         .build()?;
     let (mut peak, mut energy, mut written) = (0.0f64, 0.0, 0usize);
     let chunk = 0.5;
+    let bar = crate::progress::TimeBar::new(options.t_max, "soft pile");
     while engine.time() < options.t_max {
         let t = (engine.time() + chunk).min(options.t_max);
         engine.advance_to(t)?;
+        bar.set(t);
         let p = engine.scene().particles();
         energy = observables::kinetic_energy(p) + observables::rotational_energy(p);
         peak = peak.max(energy);
@@ -435,6 +440,7 @@ fn run_soft(
             break;
         }
     }
+    bar.finish();
     let seconds = started.elapsed().as_secs_f64();
     let p = engine.scene().particles();
     let final_vtk = out.join("soft_final.vtk");

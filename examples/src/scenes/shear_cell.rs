@@ -1064,7 +1064,9 @@ fn sample<L: ContactForce<DVec2, Spinning>>(
         tau_wall: Vec::new(),
         p_wall: Vec::new(),
     };
+    let bar = crate::progress::bar(count as u64, "sampling");
     for _ in 0..count {
+        bar.inc(1);
         let t = engine.time();
         if every > 1 {
             engine.advance_to(t + interval - dt)?;
@@ -1098,6 +1100,7 @@ fn sample<L: ContactForce<DVec2, Spinning>>(
             out.p_wall.push(0.5 * (top.y - bottom.y) / cell.width);
         }
     }
+    bar.finish_and_clear();
     Ok(out)
 }
 

@@ -196,13 +196,16 @@ pub fn run(options: &Options, out: &Path) -> Result<Report, Box<dyn std::error::
     let samples = ((o.time - o.transient) / step).floor() as usize;
     let mut profile = Profile::new(-o.amplitude);
     let (mut com, mut temperature) = (0.0, 0.0);
+    let bar = crate::progress::bar(samples as u64, "sampling");
     for k in 1..=samples {
         bed.advance_to(o.transient + k as f64 * step)?;
+        bar.inc(1);
         let p = bed.engine.scene().particles();
         profile.add(p.positions(), p.velocities());
         com += observables::centre_of_mass(p).map_or(0.0, |c| c.y);
         temperature += observables::granular_temperature(p);
     }
+    bar.finish_and_clear();
     let totals = bed.totals();
     let collisions = totals.all_collisions() - before.all_collisions();
     let wall_seconds = totals.wall_seconds - before.wall_seconds;
