@@ -28,7 +28,7 @@ use granular::core::{PointSet, Vector};
 use granular::fractal::read::read_points_file;
 use granular::fractal::test_fractals as tf;
 use granular::fractal::{
-    BoxCounting, Correlation, Estimate, Estimator, FractalError, Gyration, Mass, Sandbox,
+    BoxCounting, Correlation, Estimate, Estimator, FractalError, Gyration, Occupant, Sandbox,
 };
 use granular::prelude::{DVec2, DVec3};
 use granular_examples::svg::{Plot, Series, Style};
@@ -196,7 +196,7 @@ impl Methods {
             correlation: Correlation::default(),
         };
         if let Some(a) = radius {
-            m.boxes = m.boxes.mass(Mass::Balls(a))?;
+            m.boxes = m.boxes.occupant(Occupant::Balls(a))?;
         }
         if let Some(r) = ratio {
             // The defaults' cut-offs, four scales per period, one intercept per phase.

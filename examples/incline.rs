@@ -12,7 +12,7 @@ use std::fmt::Write as _;
 use std::time::Instant;
 
 use clap::Parser;
-use granular::contact::{ContactDynamics, ContactState, Frictional, Settings};
+use granular::contact::{ContactDynamics, ContactState, NewtonCoulomb, Settings};
 use granular::core::{InertiaFactor, Spinning};
 use granular::prelude::*;
 use granular::scene::wall::{ParryVector, Plane};
@@ -109,7 +109,7 @@ fn roll<V: ParryVector>(
         .wall(SceneWall::new(Plane::new(V::ZERO, normal)?))
         .particle(ParticleInit::new(normal * RADIUS, RADIUS))
         .build()?;
-    let law = Frictional::constant(0.0, mu)?;
+    let law = NewtonCoulomb::constant(0.0, mu)?;
     let mut engine = ContactDynamics::new(scene, law, Settings::new(1e-3).tolerance(1e-12))?;
     let start = engine.scene().particles().positions()[0];
     let mut csv = String::from("t,distance,speed,spin_speed\n");

@@ -22,7 +22,7 @@ use std::hint::black_box;
 use std::time::Instant;
 
 use criterion::{BenchmarkId, Criterion, criterion_group, criterion_main};
-use granular::contact::{ContactDynamics, Frictional, Settings};
+use granular::contact::{ContactDynamics, NewtonCoulomb, Settings};
 use granular::core::rand::RngExt;
 use granular::core::{Spinning, rng};
 use granular::prelude::{DVec2, ParticleInit, Scene, SceneWall};
@@ -30,7 +30,7 @@ use granular::scene::wall::AxisBox;
 use granular_benches::hexagonal_pile;
 use granular_examples::scenes::timing::on_cpu;
 
-type Pile = ContactDynamics<DVec2, Spinning, Frictional>;
+type Pile = ContactDynamics<DVec2, Spinning, NewtonCoulomb>;
 
 /// The particles `inits` under gravity 1 along −y in the box [0, hi].
 fn boxed(
@@ -75,7 +75,7 @@ fn settling(settings: Settings) -> Pile {
     let scene = boxed(inits, hi);
     ContactDynamics::new(
         scene,
-        Frictional::constant(0.0, 0.5).expect("law"),
+        NewtonCoulomb::constant(0.0, 0.5).expect("law"),
         settings,
     )
     .expect("engine")

@@ -1,7 +1,7 @@
 //! Scenes shared by the criterion benches and the `speed_vs_error` report, so that both
 //! measure the same dense bed and the same pile.
 
-use granular::contact::{ContactDynamics, Frictional, Settings};
+use granular::contact::{ContactDynamics, NewtonCoulomb, Settings};
 use granular::core::rand::RngExt;
 use granular::core::{Spinning, rng};
 use granular::prelude::{DVec2, ParticleInit, Scene, SceneWall};
@@ -67,7 +67,7 @@ pub fn bed_law(m: f64) -> Result<SoftFrictional<LinearSpringDashpot>, Box<dyn st
 pub fn hexagonal_pile(
     side: usize,
     tolerance: f64,
-) -> Result<ContactDynamics<DVec2, Spinning, Frictional>, Box<dyn std::error::Error>> {
+) -> Result<ContactDynamics<DVec2, Spinning, NewtonCoulomb>, Box<dyn std::error::Error>> {
     let mut r = rng::stream(7, 0);
     let spacing = 2.0;
     let row_height = spacing * 3f64.sqrt() / 2.0;
@@ -93,7 +93,7 @@ pub fn hexagonal_pile(
         .accept_unconverged(true);
     Ok(ContactDynamics::new(
         scene,
-        Frictional::constant(0.0, 0.5)?,
+        NewtonCoulomb::constant(0.0, 0.5)?,
         settings,
     )?)
 }

@@ -30,7 +30,7 @@ use crate::solver::{Bodies, Outcome, Stopping, Sweeper, classify, solve, warm_st
 /// 5. moves the particles, q_{k+1} = q_k + h ((1 − θ) v_k + θ v_{k+1}).
 ///
 /// `L` is the law: [`Frictionless`](crate::Frictionless) on any scene, or
-/// [`Frictional`](crate::Frictional), which needs a [`Spinning`](granular_core::Spinning) one.
+/// [`NewtonCoulomb`](crate::NewtonCoulomb), which needs a [`Spinning`](granular_core::Spinning) one.
 #[derive(Debug, Clone)]
 pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     scene: Scene<V, S>,

@@ -128,16 +128,16 @@ impl<V: Vector> Mul<f64> for Local<V> {
 /// (u = 0, r ≥ 0); they may not pull, nor approach while in contact.
 ///
 /// ```
-/// use granular_contact::Signorini;
+/// use granular_contact::SignoriniGraph;
 /// // Approaching at u = −2 with no impulse is off the graph; r = 1, u = 0 is on it.
-/// assert!(Signorini.residual(-2.0, 0.0, 1.0) > 0.0);
-/// assert_eq!(Signorini.residual(0.0, 1.0, 1.0), 0.0);
-/// assert_eq!(Signorini.project(-3.0), 0.0);
+/// assert!(SignoriniGraph.residual(-2.0, 0.0, 1.0) > 0.0);
+/// assert_eq!(SignoriniGraph.residual(0.0, 1.0, 1.0), 0.0);
+/// assert_eq!(SignoriniGraph.project(-3.0), 0.0);
 /// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
-pub struct Signorini;
+pub struct SignoriniGraph;
 
-impl Signorini {
+impl SignoriniGraph {
     /// Projection onto the admissible impulses ℝ₊.
     #[inline]
     #[must_use]
@@ -166,9 +166,9 @@ impl Signorini {
 /// impulse of the disk.
 ///
 /// ```
-/// use granular_contact::Coulomb;
+/// use granular_contact::CoulombGraph;
 /// use granular_core::{Friction, glam::DVec2};
-/// let c = Coulomb::new(Friction::new(0.5)?);
+/// let c = CoulombGraph::new(Friction::new(0.5)?);
 /// // The friction interval for r_n = 2 is [−1, 1].
 /// assert_eq!(c.project(DVec2::new(3.0, 0.0), 2.0), DVec2::new(1.0, 0.0));
 /// // Sliding along +x with the impulse at the bound against it: on the graph.
@@ -176,11 +176,11 @@ impl Signorini {
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Coulomb {
+pub struct CoulombGraph {
     mu: f64,
 }
 
-impl Coulomb {
+impl CoulombGraph {
     /// The graph of friction coefficient μ.
     #[must_use]
     pub fn new(mu: Friction) -> Self {
@@ -251,20 +251,20 @@ pub enum ContactState {
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct CoulombCone {
     /// The friction disk of each normal impulse: the cone's sections.
-    sections: Coulomb,
+    sections: CoulombGraph,
 }
 
 impl CoulombCone {
     /// μ = 0: the normal half-line, Signorini alone.
     pub const FRICTIONLESS: Self = Self {
-        sections: Coulomb { mu: 0.0 },
+        sections: CoulombGraph { mu: 0.0 },
     };
 
     /// The cone of friction coefficient μ (μ = 0: the normal half-line, Signorini alone).
     #[must_use]
     pub fn new(mu: Friction) -> Self {
         Self {
-            sections: Coulomb::new(mu),
+            sections: CoulombGraph::new(mu),
         }
     }
 
@@ -323,7 +323,7 @@ impl CoulombCone {
     /// normal impulse it gives. Zero on the same pairs as [`residual`](Self::residual).
     #[must_use]
     pub fn alart_curnier_residual<V: Vector>(&self, u: Local<V>, r: Local<V>, rho: f64) -> f64 {
-        let normal = Signorini.proximal(u.normal, r.normal, rho);
+        let normal = SignoriniGraph.proximal(u.normal, r.normal, rho);
         let tangent = self.sections.proximal(u.tangent, r.tangent, normal, rho);
         (r - Local { normal, tangent }).length()
     }

@@ -25,8 +25,8 @@ pub struct MaterialPair {
 /// 0 ≤ U_{k+1} + e U_k ⊥ P_n ≥ 0 with restitution e, and Coulomb's cone of coefficient μ,
 /// both possibly depending on the materials that touch.
 ///
-/// Implemented by [`Frictionless`] for any spin model and by [`Frictional`] and
-/// [`PairwiseFrictional`] for [`Spinning`] scenes only: friction spins the bodies, so a
+/// Implemented by [`Frictionless`] for any spin model and by [`NewtonCoulomb`] and
+/// [`PairwiseNewtonCoulomb`] for [`Spinning`] scenes only: friction spins the bodies, so a
 /// frictional law on a [`Spinless`](granular_core::Spinless) scene does not compile.
 pub trait ContactLaw<S: Spin>: Clone + Debug + Send + Sync + 'static {
     /// Whether the law has friction; without it the tangential problem is never computed.
@@ -87,9 +87,9 @@ impl Cohesion {
 /// applies to the impulse shifted by that hold (docs/theory.md).
 ///
 /// ```
-/// use granular_contact::{Cohesive, Frictional};
-/// let law = Cohesive::new(Frictional::constant(0.0, 0.5)?, 10.0, 1e-3)?;
-/// assert!(Cohesive::new(Frictional::constant(0.0, 0.5)?, -1.0, 1e-3).is_err());
+/// use granular_contact::{Cohesive, NewtonCoulomb};
+/// let law = Cohesive::new(NewtonCoulomb::constant(0.0, 0.5)?, 10.0, 1e-3)?;
+/// assert!(Cohesive::new(NewtonCoulomb::constant(0.0, 0.5)?, -1.0, 1e-3).is_err());
 /// # Ok::<(), granular_contact::ContactError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
@@ -181,28 +181,28 @@ impl<S: Spin, R: NormalRestitution> ContactLaw<S> for Frictionless<R> {
 /// Contacts with Coulomb friction of coefficient μ, on spinning disks or spheres.
 ///
 /// ```
-/// use granular_contact::Frictional;
-/// assert!(Frictional::constant(0.0, 0.5).is_ok());
-/// assert!(Frictional::constant(0.0, -0.5).unwrap_err().to_string().contains("-0.5"));
+/// use granular_contact::NewtonCoulomb;
+/// assert!(NewtonCoulomb::constant(0.0, 0.5).is_ok());
+/// assert!(NewtonCoulomb::constant(0.0, -0.5).unwrap_err().to_string().contains("-0.5"));
 /// ```
 ///
 /// Friction on a spinless scene is rejected by the compiler:
 ///
 /// ```compile_fail
-/// use granular_contact::{ContactDynamics, Frictional, Settings};
+/// use granular_contact::{ContactDynamics, NewtonCoulomb, Settings};
 /// use granular_core::glam::DVec2;
 /// use granular_scene::{ParticleInit, Scene};
 /// let scene = Scene::<DVec2>::builder().particle(ParticleInit::new(DVec2::ZERO, 1.0)).build().unwrap();
-/// let law = Frictional::constant(0.0, 0.5).unwrap();
+/// let law = NewtonCoulomb::constant(0.0, 0.5).unwrap();
 /// let engine = ContactDynamics::new(scene, law, Settings::new(1e-3));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Frictional<R = Restitution> {
+pub struct NewtonCoulomb<R = Restitution> {
     restitution: R,
     friction: Friction,
 }
 
-impl<R: NormalRestitution> Frictional<R> {
+impl<R: NormalRestitution> NewtonCoulomb<R> {
     /// With this restitution law and friction coefficient.
     #[must_use]
     pub fn new(restitution: R, friction: Friction) -> Self {
@@ -213,7 +213,7 @@ impl<R: NormalRestitution> Frictional<R> {
     }
 }
 
-impl Frictional<Restitution> {
+impl NewtonCoulomb<Restitution> {
     /// With a constant restitution `e` and friction coefficient `mu`.
     ///
     /// # Errors
@@ -223,7 +223,7 @@ impl Frictional<Restitution> {
     }
 }
 
-impl<R: NormalRestitution> ContactLaw<Spinning> for Frictional<R> {
+impl<R: NormalRestitution> ContactLaw<Spinning> for NewtonCoulomb<R> {
     const FRICTION: bool = true;
 
     #[inline]
@@ -244,21 +244,21 @@ impl<R: NormalRestitution> ContactLaw<Spinning> for Frictional<R> {
 /// and the dynamic one is what a sliding contact feels. Any pair can be overridden.
 ///
 /// ```
-/// use granular_contact::PairwiseFrictional;
+/// use granular_contact::PairwiseNewtonCoulomb;
 /// use granular_scene::Material;
 /// let ice = Material::new(900.0, 9e9, 0.33, 0.5)?.with_friction(0.1, 0.05)?;
 /// let rubber = Material::new(1100.0, 0.05e9, 0.49, 0.6)?.with_friction(1.0, 0.8)?;
-/// let law = PairwiseFrictional::from_materials(&[ice, rubber])?;
+/// let law = PairwiseNewtonCoulomb::from_materials(&[ice, rubber])?;
 /// assert!((law.particles().get(0, 1).1.mu() - (0.05f64 * 0.8).sqrt()).abs() < 1e-15);
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
-pub struct PairwiseFrictional {
+pub struct PairwiseNewtonCoulomb {
     particles: PairTable<(f64, CoulombCone)>,
     walls: PairTable<(f64, CoulombCone)>,
 }
 
-impl PairwiseFrictional {
+impl PairwiseNewtonCoulomb {
     /// From the materials of a scene ([`Scene::materials`](granular_scene::Scene::materials)).
     ///
     /// # Errors
@@ -344,7 +344,7 @@ impl PairwiseFrictional {
     }
 }
 
-impl ContactLaw<Spinning> for PairwiseFrictional {
+impl ContactLaw<Spinning> for PairwiseNewtonCoulomb {
     const FRICTION: bool = true;
 
     #[inline]
@@ -365,9 +365,9 @@ impl ContactLaw<Spinning> for PairwiseFrictional {
 /// not roll carries any moment within the bound (docs/theory.md).
 ///
 /// ```
-/// use granular_contact::{Frictional, Rolling};
-/// let law = Rolling::new(Frictional::constant(0.0, 0.5)?, 0.05)?;
-/// assert!(Rolling::new(Frictional::constant(0.0, 0.5)?, -0.1).is_err());
+/// use granular_contact::{NewtonCoulomb, Rolling};
+/// let law = Rolling::new(NewtonCoulomb::constant(0.0, 0.5)?, 0.05)?;
+/// assert!(Rolling::new(NewtonCoulomb::constant(0.0, 0.5)?, -0.1).is_err());
 /// # Ok::<(), granular_contact::ContactError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]

@@ -5,15 +5,15 @@
 //! θ-stepping — no stiffness, no time scale of the contact, and no infinite sequence of
 //! collisions when a bouncing ball comes to rest.
 //!
-//! - The laws as graphs ([`graph`]): [`Signorini`], [`Coulomb`] and the combined
+//! - The laws as graphs ([`graph`]): [`SignoriniGraph`], [`CoulombGraph`] and the combined
 //!   [`CoulombCone`] (De Saxcé's bipotential, with Alart–Curnier's residual too), each with
 //!   its projection, proximal map and residual; vectors in a contact's frame are [`Local`].
 //! - One contact alone ([`local`]): its [`Delassus`] block and the exact solution
 //!   [`solve_local`].
-//! - The law of a scene ([`law`]): [`Frictionless`] (any spin model) or [`Frictional`]
+//! - The law of a scene ([`law`]): [`Frictionless`] (any spin model) or [`NewtonCoulomb`]
 //!   (spinning bodies only), both with a Newton impact law whose restitution is any
 //!   [`NormalRestitution`](granular_collision::NormalRestitution) of granular-collision, or
-//!   [`PairwiseFrictional`]: restitution and friction per material pair from the scene's
+//!   [`PairwiseNewtonCoulomb`]: restitution and friction per material pair from the scene's
 //!   materials. Any law can be made [`Cohesive`] (a constant tensile threshold per contact)
 //!   and a frictional one given [`Rolling`] resistance (a rolling-friction cone).
 //! - The engine [`ContactDynamics`], an [`Engine`](granular_scene::Engine) in 2D and 3D,
@@ -36,7 +36,7 @@
 //! vibrating plate, Walton's law, settling pile).
 //!
 //! ```
-//! use granular_contact::{ContactDynamics, Frictional, Settings};
+//! use granular_contact::{ContactDynamics, NewtonCoulomb, Settings};
 //! use granular_core::{Spinning, glam::DVec2};
 //! use granular_scene::{Engine, ParticleInit, Scene, wall::{Plane, SceneWall}};
 //!
@@ -49,7 +49,7 @@
 //!     .wall(SceneWall::new(Plane::new(DVec2::ZERO, n)?))
 //!     .particle(ParticleInit::new(n * a, a))
 //!     .build()?;
-//! let mut engine = ContactDynamics::new(scene, Frictional::constant(0.0, 0.5)?, Settings::new(1e-3))?;
+//! let mut engine = ContactDynamics::new(scene, NewtonCoulomb::constant(0.0, 0.5)?, Settings::new(1e-3))?;
 //! let report = engine.advance_to(0.5)?;
 //! let v = engine.scene().particles().velocities()[0].length();
 //! let expected = g * theta.sin() / 1.5;
@@ -75,10 +75,10 @@ mod solver;
 pub use contact::{Contact, Partner};
 pub use engine::ContactDynamics;
 pub use error::ContactError;
-pub use graph::{ContactState, Coulomb, CoulombCone, Local, Signorini};
+pub use graph::{ContactState, CoulombCone, CoulombGraph, Local, SignoriniGraph};
 pub use law::{
-    Cohesion, Cohesive, ContactLaw, Frictional, Frictionless, MaterialPair, PairwiseFrictional,
-    Rolling,
+    Cohesion, Cohesive, ContactLaw, Frictionless, MaterialPair, NewtonCoulomb,
+    PairwiseNewtonCoulomb, Rolling,
 };
 pub use local::{Delassus, solve_local, solve_local_normal};
 pub use report::{AdvanceReport, StepReport, Totals};

@@ -8,7 +8,7 @@
 use granular_core::{Angular, Spin, Vector};
 
 use crate::contact::{Contact, Partner};
-use crate::graph::{ContactState, Local, Signorini};
+use crate::graph::{ContactState, Local, SignoriniGraph};
 use crate::jacobi::Jacobi;
 use crate::law::ContactLaw;
 use crate::local::{solve_local, solve_local_normal};
@@ -290,7 +290,7 @@ pub(crate) fn residual<V: Vector, S: Spin, L: ContactLaw<S>>(
         let e = if L::FRICTION {
             c.cone.residual(u, r, rho)
         } else {
-            Signorini.residual(u.normal, r.normal, rho)
+            SignoriniGraph.residual(u.normal, r.normal, rho)
         };
         let floor = rho * ROUNDOFF * bodies.velocity_magnitude::<L>(c);
         // An overflowing magnitude resolves nothing: the error stays, and shows.

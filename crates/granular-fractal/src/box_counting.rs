@@ -20,7 +20,7 @@ use crate::scales::Scales;
 
 /// What occupies a box.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub enum Mass {
+pub enum Occupant {
     /// A box is occupied if it holds a point.
     Points,
     /// A box is occupied if it overlaps a disc (2D) or sphere (3D) of this radius centred on
@@ -64,7 +64,7 @@ pub struct BoxCounting {
     scales: Scales,
     offsets: usize,
     combine: OffsetCount,
-    mass: Mass,
+    occupant: Occupant,
     frame: GridFrame,
     fit: FitRange,
 }
@@ -77,7 +77,7 @@ impl Default for BoxCounting {
             scales: Scales::standard(2.0, 0.25, 24),
             offsets: 8,
             combine: OffsetCount::Minimum,
-            mass: Mass::Points,
+            occupant: Occupant::Points,
             frame: GridFrame::MinimalBox,
             fit: FitRange::default_auto(),
         }
@@ -119,11 +119,11 @@ impl BoxCounting {
     ///
     /// # Errors
     /// A ball radius that is not finite and positive.
-    pub fn mass(mut self, mass: Mass) -> Result<Self, FractalError> {
-        if let Mass::Balls(r) = mass {
+    pub fn occupant(mut self, occupant: Occupant) -> Result<Self, FractalError> {
+        if let Occupant::Balls(r) = occupant {
             params::positive("ball radius", r)?;
         }
-        self.mass = mass;
+        self.occupant = occupant;
         Ok(self)
     }
 
@@ -148,7 +148,7 @@ impl BoxCounting {
     ) -> Result<f64, FractalError> {
         params::positive("box size", size)?;
         let (geometry, positions) = self.framed(SetGeometry::of(set)?, set);
-        let grid = Grid::new(self.mass, &geometry, &positions);
+        let grid = Grid::new(self.occupant, &geometry, &positions);
         grid.count(size, self.offsets, self.combine, &mut Occupancy::default())
     }
 
@@ -177,7 +177,7 @@ impl Estimator for BoxCounting {
         // set, not of its orientation.
         let (geometry, positions) = self.framed(self.scales.geometry(set)?, set);
         let (lower, upper) = self.scales.resolve(method.name(), &geometry)?;
-        let grid = Grid::new(self.mass, &geometry, &positions);
+        let grid = Grid::new(self.occupant, &geometry, &positions);
         let sizes = match self.scales.commensurate() {
             None => divisor_sizes(grid.size, lower, upper, self.scales.count()),
             Some((ratio, per_period)) => {
@@ -312,10 +312,10 @@ struct Grid<V> {
 }
 
 impl<V: Vector> Grid<V> {
-    fn new(mass: Mass, geometry: &SetGeometry<V>, positions: &[V]) -> Self {
-        let (origin, extent, radius) = match mass {
-            Mass::Points => (geometry.body_lower_corner(), geometry.body_extent(), None),
-            Mass::Balls(r) => {
+    fn new(occupant: Occupant, geometry: &SetGeometry<V>, positions: &[V]) -> Self {
+        let (origin, extent, radius) = match occupant {
+            Occupant::Points => (geometry.body_lower_corner(), geometry.body_extent(), None),
+            Occupant::Balls(r) => {
                 let lo = geometry.lower_corner() - V::splat(r);
                 let hi = geometry.upper_corner() + V::splat(r);
                 (lo, hi - lo, Some(r))

@@ -60,7 +60,7 @@ pub mod sandbox;
 pub mod scales;
 pub mod test_fractals;
 
-pub use box_counting::{BoxCounting, Mass, OffsetCount};
+pub use box_counting::{BoxCounting, Occupant, OffsetCount};
 pub use correlation::{Correlation, EdgeCorrection};
 pub use ensemble::Ensemble;
 pub use error::FractalError;

@@ -13,7 +13,7 @@ use crate::pairs::{Columns, coinciding_kinematics, kinematics};
 
 /// One particle–particle contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Contact<V: Vector> {
+pub struct PairContact<V: Vector> {
     /// The first body (the scene's index).
     pub i: usize,
     /// The second body (the scene's index).
@@ -43,7 +43,7 @@ pub(crate) fn contacts<'l, V, S, L>(
     law: impl Fn(usize, usize) -> &'l L,
     sheared: bool,
     user: impl Fn(usize) -> usize,
-) -> Vec<Contact<V>>
+) -> Vec<PairContact<V>>
 where
     V: Vector,
     S: Spin,
@@ -91,7 +91,7 @@ where
             let kin = coinciding_kinematics(reach, pair);
             (V::unit(0), reach, law.force(&kin, &mut history, 0.0))
         };
-        found.push(Contact {
+        found.push(PairContact {
             i: user(i),
             j: user(j),
             branch,

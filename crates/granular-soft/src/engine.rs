@@ -8,7 +8,7 @@ use granular_scene::{
     BackwardsInTime, Boundaries, Engine, MaterialId, PairMaterial, PairTable, Scene,
 };
 
-use crate::contacts::{self, Contact};
+use crate::contacts::{self, PairContact};
 use crate::error::SoftError;
 use crate::finite::StateColumns;
 use crate::integrator::{Integrator, State, VelocityVerlet};
@@ -684,7 +684,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     /// # Ok::<(), Box<dyn std::error::Error>>(())
     /// ```
     #[must_use]
-    pub fn contacts(&self) -> Vec<Contact<V>> {
+    pub fn contacts(&self) -> Vec<PairContact<V>> {
         let n = self.x.len();
         let columns = Columns {
             x: &self.x,

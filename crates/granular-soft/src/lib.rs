@@ -65,7 +65,7 @@ pub mod timestep;
 mod wall_load;
 mod walls;
 
-pub use contacts::Contact;
+pub use contacts::PairContact;
 pub use engine::{
     DEFAULT_MAX_OVERLAP, DEFAULT_NEAR_SKIN, SoftEngine, SoftEngineBuilder, SoftStats,
 };

@@ -108,7 +108,7 @@
 //! ## Non-smooth contact dynamics ([`contact`])
 //!
 //! ```
-//! use granular::contact::{ContactDynamics, Frictional, Settings};
+//! use granular::contact::{ContactDynamics, NewtonCoulomb, Settings};
 //! use granular::prelude::*;
 //! use granular::scene::wall::Plane;
 //!
@@ -120,7 +120,7 @@
 //!     .wall(SceneWall::new(Plane::new(DVec2::ZERO, n)?))
 //!     .particle(ParticleInit::new(n * a, a))
 //!     .build()?;
-//! let mut engine = ContactDynamics::new(scene, Frictional::constant(0.0, 0.5)?, Settings::new(1e-3))?;
+//! let mut engine = ContactDynamics::new(scene, NewtonCoulomb::constant(0.0, 0.5)?, Settings::new(1e-3))?;
 //! engine.advance_to(0.5)?;
 //! let v = engine.scene().particles().velocities()[0].length();
 //! assert!((v / 0.5 - g * theta.sin() / 1.5).abs() < 1e-9);
@@ -188,8 +188,8 @@ pub use granular_scene::parry3d_f64;
 /// engines, and the traits whose methods programs call (`Engine`, `CollisionLaw`,
 /// `ContactForce`, `Growth`, `Estimator`), each with the feature that brings it.
 ///
-/// Names that two crates define for different things (`Frictional`, `Coulomb`,
-/// `Contact`, `Mass`) are left out: take them from their module.
+/// Every public name is unique across the workspace, so this prelude can be glob-imported
+/// beside any crate's names.
 pub mod prelude {
     #[cfg(feature = "aggregation")]
     pub use granular_aggregation::Growth;

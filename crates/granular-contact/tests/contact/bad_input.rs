@@ -1,7 +1,7 @@
 //! Invalid parameters, overlapping or non-finite start states and failed solves are errors
 //! that name the bad value.
 
-use granular_contact::{ContactDynamics, ContactError, Frictional, Frictionless, Settings};
+use granular_contact::{ContactDynamics, ContactError, Frictionless, NewtonCoulomb, Settings};
 use granular_core::glam::DVec2;
 use granular_core::{ParameterError, Spinless};
 use granular_scene::wall::{Plane, SceneWall};
@@ -27,9 +27,9 @@ fn invalid_restitution_and_friction() {
     let e = Frictionless::constant(1.5).unwrap_err().to_string();
     assert!(e.contains("restitution") && e.contains("1.5"), "{e}");
     assert!(Frictionless::constant(f64::NAN).is_err());
-    let mu = Frictional::constant(0.5, -0.1).unwrap_err().to_string();
+    let mu = NewtonCoulomb::constant(0.5, -0.1).unwrap_err().to_string();
     assert!(mu.contains("friction") && mu.contains("-0.1"), "{mu}");
-    assert!(Frictional::constant(-0.1, 0.3).is_err());
+    assert!(NewtonCoulomb::constant(-0.1, 0.3).is_err());
 }
 
 #[test]

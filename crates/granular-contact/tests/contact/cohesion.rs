@@ -6,7 +6,7 @@
 //! holds while N m g ≤ c — the ceiling then takes N m g — and breaks at the ceiling above,
 //! where the whole chain falls together (a falling chain carries no internal force).
 
-use granular_contact::{Cohesive, ContactDynamics, Frictional, Settings};
+use granular_contact::{Cohesive, ContactDynamics, NewtonCoulomb, Settings};
 use granular_core::Spinning;
 use granular_core::glam::DVec2;
 use granular_scene::wall::{Plane, SceneWall};
@@ -28,7 +28,7 @@ fn hang(c: f64, t: f64) -> (f64, DVec2) {
         .build()
         .unwrap();
     let start = scene.particles().positions().to_vec();
-    let law = Cohesive::new(Frictional::constant(0.0, 0.5).unwrap(), c, 1e-3 * A).unwrap();
+    let law = Cohesive::new(NewtonCoulomb::constant(0.0, 0.5).unwrap(), c, 1e-3 * A).unwrap();
     let settings = Settings::new(1e-3).tolerance(1e-12).max_iterations(100_000);
     let mut engine = ContactDynamics::new(scene, law, settings).unwrap();
     let report = engine.advance_to(t).unwrap();

@@ -3,14 +3,14 @@
 //! then matches, bit for bit, a run that switched to those settings at the same time
 //! without the failed attempt.
 
-use granular_contact::{Contact, ContactDynamics, ContactError, Frictional, Settings};
+use granular_contact::{Contact, ContactDynamics, ContactError, NewtonCoulomb, Settings};
 use granular_core::glam::DVec2;
 use granular_core::rand::RngExt;
 use granular_core::{Spinning, rng};
 use granular_scene::wall::{AxisBox, Plane, SceneWall};
 use granular_scene::{Engine, ParticleInit, Scene};
 
-type Pile = ContactDynamics<DVec2, Spinning, Frictional>;
+type Pile = ContactDynamics<DVec2, Spinning, NewtonCoulomb>;
 
 /// 40 frictional disks of radii in [0.8, 1] falling into a box 8 wide, with random spins so
 /// that the tangential impulses and spins are all in play.
@@ -34,7 +34,7 @@ fn pile() -> Pile {
         .build()
         .unwrap();
     let mut engine =
-        ContactDynamics::new(scene, Frictional::constant(0.0, 0.5).unwrap(), loose()).unwrap();
+        ContactDynamics::new(scene, NewtonCoulomb::constant(0.0, 0.5).unwrap(), loose()).unwrap();
     // Into dense contact: loaded contacts, warm-start impulses and spins.
     engine.advance_to(3.0).unwrap();
     engine
@@ -125,7 +125,7 @@ fn diverged_step_changes_nothing() {
         .build()
         .unwrap();
     let mut engine =
-        ContactDynamics::new(scene, Frictional::constant(0.5, 0.5).unwrap(), loose()).unwrap();
+        ContactDynamics::new(scene, NewtonCoulomb::constant(0.5, 0.5).unwrap(), loose()).unwrap();
     let p = engine.scene().particles();
     let (x, v, w) = (
         p.positions().to_vec(),

@@ -7,7 +7,7 @@
 //! weight: the walls' vertical impulses sum to M g h per step (momentum balance), the packing
 //! stays at rest and nothing penetrates.
 
-use granular_contact::{ContactDynamics, Frictional, Frictionless, Partner, Settings};
+use granular_contact::{ContactDynamics, Frictionless, NewtonCoulomb, Partner, Settings};
 use granular_core::glam::{DVec2, DVec3};
 use granular_core::{Spin, Spinning};
 use granular_scene::generate::{LatticeKind, lattice_packing};
@@ -118,7 +118,7 @@ fn hexagonal_packing_with_redundant_contacts_converges() {
     );
     check_hexagonal::<_, Spinning, _>(
         hi,
-        Frictional::constant(0.0, 0.5).unwrap(),
+        NewtonCoulomb::constant(0.0, 0.5).unwrap(),
         "2D hexagonal, μ = 0.5",
     );
 }
@@ -135,7 +135,7 @@ fn fcc_packing_of_spheres_converges() {
     );
     check_hexagonal::<_, Spinning, _>(
         hi,
-        Frictional::constant(0.0, 0.5).unwrap(),
+        NewtonCoulomb::constant(0.0, 0.5).unwrap(),
         "3D fcc, μ = 0.5",
     );
 }

@@ -7,7 +7,7 @@
 //! the local solver, so the measured acceleration must agree to roundoff; the test asks
 //! 1e-6 relative, as the issue does.
 
-use granular_contact::{ContactDynamics, ContactState, Frictional, Settings};
+use granular_contact::{ContactDynamics, ContactState, NewtonCoulomb, Settings};
 use granular_core::glam::{DVec2, DVec3};
 use granular_core::{InertiaFactor, Spinning};
 use granular_scene::wall::{ParryVector, Plane, SceneWall};
@@ -43,7 +43,7 @@ fn release<V: ParryVector>(theta: f64, mu: f64, h: f64, scheme: f64) -> Outcome 
         .build()
         .unwrap();
     let settings = Settings::new(h).theta(scheme).tolerance(1e-12);
-    let law = Frictional::constant(0.0, mu).unwrap();
+    let law = NewtonCoulomb::constant(0.0, mu).unwrap();
     let mut engine = ContactDynamics::new(scene, law, settings).unwrap();
     let report = engine.advance_to(DURATION).unwrap();
     let p = engine.scene().particles();

@@ -1,12 +1,12 @@
 //! Restitution and friction per material pair, from the scene's materials
-//! (`PairwiseFrictional`, through granular-scene's `PairTable`; geometric means).
+//! (`PairwiseNewtonCoulomb`, through granular-scene's `PairTable`; geometric means).
 //!
 //! References: a disk (q = 1/2) on an incline of angle θ rolls without slipping at
 //! a = g sin θ/(1 + q) when tan θ ≤ μ(1 + q)/q, and slides at a = g(sin θ − μ cos θ) otherwise
 //! (docs/references.md §4, as `incline.rs`); a Newton impact with restitution e reverses the normal
 //! relative velocity times e.
 
-use granular_contact::{ContactDynamics, PairwiseFrictional, Settings};
+use granular_contact::{ContactDynamics, PairwiseNewtonCoulomb, Settings};
 use granular_core::Spinning;
 use granular_core::glam::DVec2;
 use granular_scene::wall::{Plane, SceneWall};
@@ -36,7 +36,7 @@ fn each_disk_on_an_incline_feels_its_own_pair_friction() {
         .particle(ParticleInit::new(n * a + along * 10.0, a).material(2))
         .build()
         .unwrap();
-    let law = PairwiseFrictional::from_materials(scene.materials()).unwrap();
+    let law = PairwiseNewtonCoulomb::from_materials(scene.materials()).unwrap();
     let mut engine = ContactDynamics::new(scene, law, Settings::new(1e-3)).unwrap();
     engine.advance_to(t).unwrap();
     let v = engine.scene().particles().velocities();
@@ -77,7 +77,7 @@ fn impacts_take_the_pair_restitution() {
         )
         .build()
         .unwrap();
-    let law = PairwiseFrictional::from_materials(scene.materials()).unwrap();
+    let law = PairwiseNewtonCoulomb::from_materials(scene.materials()).unwrap();
     let mut engine =
         ContactDynamics::new(scene, law, Settings::new(1e-3).tolerance(1e-14)).unwrap();
     engine.advance_to(0.3).unwrap();

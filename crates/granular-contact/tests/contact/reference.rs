@@ -9,7 +9,7 @@
 //! 10 towards the −y wall (random or none when y is periodic), e ∈ [0, 1], μ ∈ [0, 1],
 //! θ ∈ {½, 1}. 50 steps of h = 0.02 pile the particles up; the checks read the last step.
 
-use granular_contact::{ContactDynamics, Frictional, Partner, Settings};
+use granular_contact::{ContactDynamics, NewtonCoulomb, Partner, Settings};
 use granular_core::glam::{DVec2, DVec3};
 use granular_core::rand::RngExt;
 use granular_core::{Spinning, rng};
@@ -53,7 +53,7 @@ impl Space for DVec3 {
 }
 
 /// A random scene, law and settings from `seed`.
-fn random_case<V: Space>(seed: u64) -> (Scene<V, Spinning>, Frictional, Settings) {
+fn random_case<V: Space>(seed: u64) -> (Scene<V, Spinning>, NewtonCoulomb, Settings) {
     let mut r = rng::stream(seed, 1);
     let side = if V::DIM == 2 { 6.0 } else { 4.5 };
     let periodic: Vec<bool> = (0..V::DIM).map(|_| r.random::<f64>() < 1.0 / 3.0).collect();
@@ -112,7 +112,7 @@ fn random_case<V: Space>(seed: u64) -> (Scene<V, Spinning>, Frictional, Settings
     } else if r.random::<f64>() < 0.5 {
         builder = builder.gravity(V::from_fn(|_| r.random::<f64>() - 0.5) * 10.0);
     }
-    let law = Frictional::constant(r.random(), r.random()).unwrap();
+    let law = NewtonCoulomb::constant(r.random(), r.random()).unwrap();
     let theta = if r.random::<f64>() < 0.5 { 0.5 } else { 1.0 };
     let settings = Settings::new(H)
         .theta(theta)
@@ -201,7 +201,7 @@ fn contact_velocity<V: Space>(
 /// What the last step of a random case left, with the state it started from.
 struct Case<V: Space> {
     before: Scene<V, Spinning>,
-    engine: ContactDynamics<V, Spinning, Frictional>,
+    engine: ContactDynamics<V, Spinning, NewtonCoulomb>,
     alert: f64,
     residual: f64,
 }
@@ -491,7 +491,7 @@ fn check_all<V: Space>(seed: u64) {
 }
 
 /// The constant (e, μ) of the law (one material: the pair is irrelevant).
-fn law_coefficients(law: &Frictional) -> (f64, f64) {
+fn law_coefficients(law: &NewtonCoulomb) -> (f64, f64) {
     use granular_contact::{ContactLaw, MaterialPair};
     let pair = MaterialPair {
         particle: 0,

@@ -126,7 +126,7 @@ fn warm_start_keeps_iterations_bounded() {
 fn frictional_column_of_spheres_in_3d() {
     // The same weights in 3D, with friction and spin on: the tangential impulses vanish by
     // symmetry and the normal ones are m g h (N − i).
-    use granular_contact::Frictional;
+    use granular_contact::NewtonCoulomb;
     use granular_core::Spinning;
     use granular_core::glam::DVec3;
     let n = 10;
@@ -140,7 +140,7 @@ fn frictional_column_of_spheres_in_3d() {
         .unwrap();
     let settings = Settings::new(H).tolerance(1e-12).max_iterations(100_000);
     let mut engine =
-        ContactDynamics::new(scene, Frictional::constant(0.0, 0.5).unwrap(), settings).unwrap();
+        ContactDynamics::new(scene, NewtonCoulomb::constant(0.0, 0.5).unwrap(), settings).unwrap();
     let report = engine.advance_to(20.0 * H).unwrap();
     let mut worst: f64 = 0.0;
     for c in engine.contacts() {

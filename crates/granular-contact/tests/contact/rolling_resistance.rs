@@ -7,7 +7,7 @@
 //! ½(1 + q) m v₀² spent by the moment over the angle d/a. The friction it needs,
 //! m μ_r g/(1 + q), is inside the cone (μ = 0.5), and once stopped it stays.
 
-use granular_contact::{ContactDynamics, Frictional, Rolling, Settings, Solver};
+use granular_contact::{ContactDynamics, NewtonCoulomb, Rolling, Settings, Solver};
 use granular_core::Spinning;
 use granular_core::glam::DVec2;
 use granular_scene::wall::{Plane, SceneWall};
@@ -26,7 +26,7 @@ fn disk_stops_within_the_rolling_distance() {
         )
         .build()
         .unwrap();
-    let law = Rolling::new(Frictional::constant(0.0, 0.5).unwrap(), mu_r).unwrap();
+    let law = Rolling::new(NewtonCoulomb::constant(0.0, 0.5).unwrap(), mu_r).unwrap();
     let settings = Settings::new(h).tolerance(1e-12);
     assert!(
         ContactDynamics::new(scene.clone(), law.clone(), settings.solver(Solver::Jacobi)).is_err()

@@ -9,7 +9,7 @@
 //! ΔE = Σ r·u⁺ − ½ rᵀWr ≤ 0 (docs/theory.md), and a pair correction of the positions keeps
 //! the centre of mass, so the total energy never grows beyond the solver's error.
 
-use granular_contact::{ContactDynamics, Frictional, Settings};
+use granular_contact::{ContactDynamics, NewtonCoulomb, Settings};
 use granular_core::glam::DVec2;
 use granular_core::rand::RngExt;
 use granular_core::{Spinning, rng};
@@ -45,7 +45,7 @@ fn pile(n: usize, width: usize) -> Scene<DVec2, Spinning> {
 }
 
 /// Kinetic, rotational and potential energy (g = 1 along −y).
-fn energies(engine: &ContactDynamics<DVec2, Spinning, Frictional>) -> (f64, f64) {
+fn energies(engine: &ContactDynamics<DVec2, Spinning, NewtonCoulomb>) -> (f64, f64) {
     let p = engine.scene().particles();
     let kinetic = observables::kinetic_energy(p) + observables::rotational_energy(p);
     let potential: f64 = (0..p.len()).map(|i| p.mass(i) * p.positions()[i].y).sum();
@@ -66,7 +66,7 @@ struct Settled {
 }
 
 fn settle(n: usize, width: usize, settings: Settings, steps: usize) -> Settled {
-    let law = Frictional::constant(0.0, 0.5).unwrap();
+    let law = NewtonCoulomb::constant(0.0, 0.5).unwrap();
     let mut engine = ContactDynamics::new(pile(n, width), law, settings).unwrap();
     let mut s = Settled {
         penetration: 0.0,

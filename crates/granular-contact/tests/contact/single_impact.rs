@@ -7,7 +7,7 @@
 //! granular-collision. Without gravity the two must agree to roundoff, in 2D and 3D.
 
 use granular_collision::{Body, CollisionLaw, Coulomb};
-use granular_contact::{ContactDynamics, Frictional, Settings};
+use granular_contact::{ContactDynamics, NewtonCoulomb, Settings};
 use granular_core::glam::{DVec2, DVec3};
 use granular_core::{
     Friction, InertiaFactor, Restitution, Spinning, TangentialRestitution, UnitVector,
@@ -46,7 +46,7 @@ fn agrees_with_walton_coulomb_in_2d() {
             .unwrap();
         let settings = Settings::new(1e-3).tolerance(1e-14);
         let mut engine =
-            ContactDynamics::new(scene, Frictional::constant(e, mu).unwrap(), settings).unwrap();
+            ContactDynamics::new(scene, NewtonCoulomb::constant(e, mu).unwrap(), settings).unwrap();
         engine.step().unwrap();
         let p = engine.scene().particles();
         let mut bi = Body::spinning(mi, ai, qi, vi, w).unwrap();
@@ -87,7 +87,7 @@ fn agrees_with_walton_coulomb_in_3d() {
         .unwrap();
     let mut engine = ContactDynamics::new(
         scene,
-        Frictional::constant(e, mu).unwrap(),
+        NewtonCoulomb::constant(e, mu).unwrap(),
         Settings::new(1e-3).tolerance(1e-14),
     )
     .unwrap();

@@ -5,8 +5,8 @@ use glam::{DVec2, DVec3};
 use granular_core::{PointCloud, PointSet};
 use granular_fractal::test_fractals as tf;
 use granular_fractal::{
-    BoxCounting, Correlation, Cutoff, Ensemble, Estimator, FitRange, FractalError, Gyration, Mass,
-    Sandbox, Scales,
+    BoxCounting, Correlation, Cutoff, Ensemble, Estimator, FitRange, FractalError, Gyration,
+    Occupant, Sandbox, Scales,
 };
 use proptest::prelude::*;
 
@@ -42,7 +42,7 @@ fn balls_occupy_the_boxes_they_overlap() {
     let b = BoxCounting::default()
         .offsets(1)
         .unwrap()
-        .mass(Mass::Balls(0.25))
+        .occupant(Occupant::Balls(0.25))
         .unwrap();
     // Boxes of side 1/2: each disc fills exactly one box and only touches the next one,
     // which does not count.
@@ -166,7 +166,11 @@ fn bad_input_is_named() {
     assert!(Scales::new(Cutoff::Length(5.0), Cutoff::Length(5.0), 10).is_err());
     assert!(Scales::new(Cutoff::ParticleSizes(2.0), Cutoff::SetFraction(0.5), 2).is_err());
     assert!(BoxCounting::default().offsets(0).is_err());
-    assert!(BoxCounting::default().mass(Mass::Balls(-1.0)).is_err());
+    assert!(
+        BoxCounting::default()
+            .occupant(Occupant::Balls(-1.0))
+            .is_err()
+    );
     assert!(Sandbox::default().centres(1).is_err());
     let bad_radii = PointCloud::new(vec![DVec2::ZERO, DVec2::X]).with_radius(f64::NAN);
     assert!(matches!(
