@@ -22,7 +22,7 @@ use clap::Parser;
 use granular::prelude::*;
 use granular::scene::Material;
 use granular::soft::VelocityVerlet;
-use granular::soft::impact::{Body, ImpactOutcome, sphere_impact, wall_impact};
+use granular::soft::impact::{ImpactBody, ImpactOutcome, sphere_impact, wall_impact};
 use granular::soft::law::{
     CundallStrack, Frictional, Hertz, HertzKuwabaraKono, LinearSpringDashpot, LinearVariant,
     NormalLaw, PairProperties, TangentialStiffness,
@@ -107,10 +107,10 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     let material = Material::new(density, young, poisson, restitution)?;
     let th = angle.to_radians();
     let (vt, vn) = (speed * th.sin(), speed * th.cos());
-    let a = Body::sphere(radius, density)
+    let a = ImpactBody::sphere(radius, density)
         .velocity(DVec3::new(vt, 0.0, -vn))
         .omega(DVec3::new(0.0, spin, 0.0));
-    let b = Body::sphere(radius2, density);
+    let b = ImpactBody::sphere(radius2, density);
     // A rigid wall: E* = E/(1 − ν²), 1/G* = (2 − ν)/G.
     let (e_star, g_star, pair) = if wall {
         let g = material.shear_modulus();
@@ -228,8 +228,8 @@ fn simulate<N: NormalLaw>(
     stiffness: TangentialStiffness,
     mu: f64,
     wall: bool,
-    a: Body,
-    b: Body,
+    a: ImpactBody,
+    b: ImpactBody,
     fraction: f64,
 ) -> Result<ImpactOutcome, Box<dyn std::error::Error>> {
     let law = Frictional::new(normal, CundallStrack::new(stiffness, mu, mu)?);

@@ -18,7 +18,7 @@ use glam::{DVec2, DVec3};
 use rand::{Rng, RngExt};
 
 use crate::error::AggregationError;
-use crate::near::{ExactRule, Near, NearRule, Obstacle, Outcome, contact_at};
+use crate::near::{ExactRule, Near, NearOutcome, NearRule, Obstacle, contact_at};
 use crate::space::Space;
 
 /// The exact lune step of 2D growth (no minimum step).
@@ -50,7 +50,12 @@ impl NearRule<DVec3> for Unavailable {
     fn reach(&self) -> f64 {
         match *self {}
     }
-    fn step<R: Rng + ?Sized>(&self, _: DVec3, _: &Near<'_, DVec3>, _: &mut R) -> Outcome<DVec3> {
+    fn step<R: Rng + ?Sized>(
+        &self,
+        _: DVec3,
+        _: &Near<'_, DVec3>,
+        _: &mut R,
+    ) -> NearOutcome<DVec3> {
         match *self {}
     }
 }
@@ -121,7 +126,7 @@ impl NearRule<DVec2> for Lune {
         x: DVec2,
         near: &Near<'_, DVec2>,
         rng: &mut R,
-    ) -> Outcome<DVec2> {
+    ) -> NearOutcome<DVec2> {
         let gap = near.gap;
         if gap <= 1e-14 * near.contact {
             return contact_at(x, near.obstacle, near.contact);
@@ -138,7 +143,7 @@ impl NearRule<DVec2> for Lune {
                 let rho = (near.clearance / c).min(big_d);
                 let small = gap / c;
                 if rho <= small * (1.0 + 1e-9) {
-                    return Outcome::Moved(x + DVec2::direction(rng) * gap);
+                    return NearOutcome::Moved(x + DVec2::direction(rng) * gap);
                 }
                 let cos0 = ((1.0 + (big_d - rho) * (big_d + rho)) / (2.0 * big_d)).min(1.0);
                 let sin0 = ((1.0 - cos0) * (1.0 + cos0)).sqrt();
@@ -158,7 +163,7 @@ impl NearRule<DVec2> for Lune {
                 if captured {
                     contact_at(point, near.obstacle, c)
                 } else {
-                    Outcome::Moved(point)
+                    NearOutcome::Moved(point)
                 }
             }
             Obstacle::Substrate { level } => {
@@ -166,7 +171,7 @@ impl NearRule<DVec2> for Lune {
                 // cuts it at ±w.
                 let rho = near.clearance;
                 if rho <= gap * (1.0 + 1e-9) {
-                    return Outcome::Moved(x + DVec2::direction(rng) * gap);
+                    return NearOutcome::Moved(x + DVec2::direction(rng) * gap);
                 }
                 let w = ((rho - gap) * (rho + gap)).sqrt();
                 let (z, captured) = lune_exit(
@@ -181,7 +186,7 @@ impl NearRule<DVec2> for Lune {
                 if captured {
                     contact_at(point, near.obstacle, near.contact)
                 } else {
-                    Outcome::Moved(point)
+                    NearOutcome::Moved(point)
                 }
             }
         }
@@ -223,12 +228,12 @@ mod tests {
                 substrate: None,
             };
             match Lune.step(x, &near, &mut rng) {
-                Outcome::Contact { point, .. } => {
+                NearOutcome::Contact { point, .. } => {
                     let r = (point - centre).length();
                     assert!((r / c - 1.0).abs() < 1e-12, "contact at {r}");
                     assert!((point - x).length() <= clearance.min(c + gap) * (1.0 + 1e-9));
                 }
-                Outcome::Moved(y) => {
+                NearOutcome::Moved(y) => {
                     let rho = clearance.min(c + gap);
                     if rho > gap * (1.0 + 1e-9) {
                         assert!(((y - x).length() / rho - 1.0).abs() < 1e-9);

@@ -55,7 +55,7 @@ pub struct Near<'a, V> {
 
 /// The result of one near-zone move.
 #[derive(Debug, Clone, Copy)]
-pub enum Outcome<V> {
+pub enum NearOutcome<V> {
     /// The walker moved without touching anything.
     Moved(V),
     /// The walker touched a capture surface at `point` (exactly at contact distance from
@@ -76,7 +76,7 @@ pub trait NearRule<V: Space>: Copy + Send + Sync + core::fmt::Debug {
     /// How far beyond the contact distance a single move can reach.
     fn reach(&self) -> f64;
     /// One move of a walker at `x` whose nearest obstacle has `near.gap < near.clearance`.
-    fn step<R: Rng + ?Sized>(&self, x: V, near: &Near<'_, V>, rng: &mut R) -> Outcome<V>;
+    fn step<R: Rng + ?Sized>(&self, x: V, near: &Near<'_, V>, rng: &mut R) -> NearOutcome<V>;
 }
 
 /// A rule without parameters that exists only in some dimensions.
@@ -91,12 +91,16 @@ pub trait ExactRule<V: Space>: NearRule<V> {
 /// Snaps a point that touched `obstacle` exactly onto its capture surface and gives the
 /// outward normal there.
 #[inline]
-pub(crate) fn contact_at<V: Space>(point: V, obstacle: Obstacle<V>, contact: f64) -> Outcome<V> {
+pub(crate) fn contact_at<V: Space>(
+    point: V,
+    obstacle: Obstacle<V>,
+    contact: f64,
+) -> NearOutcome<V> {
     match obstacle {
         Obstacle::Particle { centre, index } => {
             let d = point - centre;
             let normal = d / d.length();
-            Outcome::Contact {
+            NearOutcome::Contact {
                 point: centre + normal * contact,
                 parent: index,
                 normal,
@@ -105,7 +109,7 @@ pub(crate) fn contact_at<V: Space>(point: V, obstacle: Obstacle<V>, contact: f64
         Obstacle::Substrate { level } => {
             let mut point = point;
             point.set(V::DIM - 1, level);
-            Outcome::Contact {
+            NearOutcome::Contact {
                 point,
                 parent: NO_PARENT,
                 normal: V::unit(V::DIM - 1),
@@ -127,14 +131,14 @@ impl<V: Space> NearRule<V> for MinimumStep {
     }
 
     #[inline]
-    fn step<R: Rng + ?Sized>(&self, x: V, near: &Near<'_, V>, rng: &mut R) -> Outcome<V> {
+    fn step<R: Rng + ?Sized>(&self, x: V, near: &Near<'_, V>, rng: &mut R) -> NearOutcome<V> {
         if near.gap <= 0.0 {
             return contact_at(x, near.obstacle, near.contact);
         }
         let u = V::direction(rng);
         if near.gap >= self.length {
             // Exact first exit from the ball that touches the nearest capture surface.
-            return Outcome::Moved(x + u * near.gap.min(near.clearance));
+            return NearOutcome::Moved(x + u * near.gap.min(near.clearance));
         }
         let c2 = near.contact * near.contact;
         let mut t_hit = self.length;
@@ -165,7 +169,7 @@ impl<V: Space> NearRule<V> for MinimumStep {
         }
         match hit {
             Some(obstacle) => contact_at(x + u * t_hit, obstacle, near.contact),
-            None => Outcome::Moved(x + u * self.length),
+            None => NearOutcome::Moved(x + u * self.length),
         }
     }
 }

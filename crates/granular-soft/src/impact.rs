@@ -17,7 +17,7 @@ use crate::law::ContactForce;
 
 /// One body of an impact.
 #[derive(Debug, Clone, Copy, PartialEq)]
-pub struct Body {
+pub struct ImpactBody {
     /// Radius.
     pub radius: f64,
     /// Mass.
@@ -28,7 +28,7 @@ pub struct Body {
     pub omega: DVec3,
 }
 
-impl Body {
+impl ImpactBody {
     /// A solid sphere of `radius` and `density`, at rest.
     #[must_use]
     pub fn sphere(radius: f64, density: f64) -> Self {
@@ -82,7 +82,7 @@ pub struct ImpactOutcome {
 pub fn wall_impact<L, I>(
     law: L,
     integrator: I,
-    a: Body,
+    a: ImpactBody,
     step_fraction: f64,
 ) -> Result<ImpactOutcome, SoftError>
 where
@@ -115,8 +115,8 @@ where
 pub fn sphere_impact<L, I>(
     law: L,
     integrator: I,
-    a: Body,
-    b: Body,
+    a: ImpactBody,
+    b: ImpactBody,
     step_fraction: f64,
 ) -> Result<ImpactOutcome, SoftError>
 where
@@ -135,7 +135,7 @@ where
     })
 }
 
-fn init(b: Body, at: DVec3) -> ParticleInit<DVec3> {
+fn init(b: ImpactBody, at: DVec3) -> ParticleInit<DVec3> {
     ParticleInit::new(at, b.radius)
         .velocity(b.velocity)
         .omega(b.omega)

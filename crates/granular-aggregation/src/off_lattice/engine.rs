@@ -15,7 +15,7 @@ use crate::error::AggregationError;
 use crate::grid::tiles::{MAP_UNITS, map_clip, map_radius};
 use crate::grid::{ContactGrid, Domain, EMPTY, Located, Metric, Pyramid, RESERVE};
 use crate::launch::{Far, Geometry};
-use crate::near::{Near, NearRule, Obstacle, Outcome};
+use crate::near::{Near, NearOutcome, NearRule, Obstacle};
 use crate::progress::Reporter;
 use crate::space::Space;
 
@@ -249,8 +249,8 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
                     self.near_step(x, &at, bound - c, rng)
                 };
                 match outcome {
-                    Outcome::Moved(y) => x = self.geometry.wrap(y),
-                    Outcome::Contact {
+                    NearOutcome::Moved(y) => x = self.geometry.wrap(y),
+                    NearOutcome::Contact {
                         point,
                         parent,
                         normal,
@@ -283,7 +283,7 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
     /// A move with no particle within `free` of the walker's capture surface: an exact
     /// jump of that radius, unless the substrate is closer.
     #[inline]
-    fn free_move<R: Rng + ?Sized>(&mut self, x: V, free: f64, rng: &mut R) -> Outcome<V> {
+    fn free_move<R: Rng + ?Sized>(&mut self, x: V, free: f64, rng: &mut R) -> NearOutcome<V> {
         match self.geometry.substrate(x) {
             Some((level, gap)) if gap < free => self.rule.step(
                 x,
@@ -297,7 +297,7 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
                 },
                 rng,
             ),
-            _ => Outcome::Moved(x + V::direction(rng) * free),
+            _ => NearOutcome::Moved(x + V::direction(rng) * free),
         }
     }
 
@@ -310,7 +310,7 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
         at: &Located,
         mapped: f64,
         rng: &mut R,
-    ) -> Outcome<V> {
+    ) -> NearOutcome<V> {
         let c = self.settings.contact;
         let g = self.gather(x, at);
         let block = self.domain.block_clearance(at, 0) - c;
@@ -339,7 +339,7 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
         if gap >= block {
             // Nothing within the block: the block and the map both bound the distance.
             let free = block.max(mapped).min(gap_s);
-            return Outcome::Moved(x + V::direction(rng) * free);
+            return NearOutcome::Moved(x + V::direction(rng) * free);
         }
         let clearance = other.min(block);
         self.rule.step(

@@ -11,7 +11,7 @@
 use glam::DVec2;
 use granular_aggregation::Space;
 use granular_aggregation::lune::Lune;
-use granular_aggregation::near::{Near, NearRule, Obstacle, Outcome};
+use granular_aggregation::near::{Near, NearOutcome, NearRule, Obstacle};
 use granular_core::rng::stream;
 
 /// Exit of one Brownian path from B(x, rho) minus the obstacle; returns (captured, point).
@@ -64,8 +64,8 @@ fn compare(
     let (mut lune_cap, mut lune_esc) = (Vec::new(), Vec::new());
     for _ in 0..n {
         match Lune.step(x, near, &mut rng) {
-            Outcome::Contact { point, .. } => lune_cap.push(angle(point)),
-            Outcome::Moved(y) => {
+            NearOutcome::Contact { point, .. } => lune_cap.push(angle(point)),
+            NearOutcome::Moved(y) => {
                 assert!(
                     ((y - x).length() / rho - 1.0).abs() < 1e-9,
                     "{label}: off the arc"

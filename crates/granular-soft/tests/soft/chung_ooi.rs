@@ -10,7 +10,7 @@ use core::f64::consts::PI;
 use glam::DVec3;
 use granular_core::Spinning;
 use granular_scene::Material;
-use granular_soft::impact::{Body, sphere_impact, wall_impact};
+use granular_soft::impact::{ImpactBody, sphere_impact, wall_impact};
 use granular_soft::law::{
     CundallStrack, Frictional, Hertz, HertzKuwabaraKono, PairProperties, TangentialStiffness,
 };
@@ -62,7 +62,7 @@ fn test2_sphere_on_rigid_plane() {
     ] {
         let m = Material::new(rho, e, nu, 1.0).unwrap();
         let law = Hertz::against_rigid(&m).unwrap();
-        let a = Body::sphere(0.1, rho).velocity(DVec3::new(0.0, 0.0, -0.2));
+        let a = ImpactBody::sphere(0.1, rho).velocity(DVec3::new(0.0, 0.0, -0.2));
         let got = wall_impact(law, VelocityVerlet::new(), a, 400.0).unwrap();
         close(&format!("test 2 {name} F_max"), got.peak_force, f, 1e-2);
         close(&format!("test 2 {name} ξ_max"), got.peak_overlap, xi, 1e-2);
@@ -85,7 +85,7 @@ fn test3_restitution_in_equals_out() {
     ] {
         let m = Material::new(rho, e_mod, nu, 1.0).unwrap();
         let e_star = Hertz::against_rigid(&m).unwrap().effective_young();
-        let a = Body::sphere(2.5e-3, rho).velocity(DVec3::new(0.0, 0.0, -3.9));
+        let a = ImpactBody::sphere(2.5e-3, rho).velocity(DVec3::new(0.0, 0.0, -3.9));
         let pair = PairProperties::wall(a.mass, a.radius);
         for e_in in [0.2, 0.4, 0.6, 0.8, 1.0] {
             let law = HertzKuwabaraKono::fitted(e_star, &pair, e_in, 3.9).unwrap();
@@ -127,7 +127,7 @@ fn test4_oblique_impact_gross_sliding() {
     for deg in [40.0f64, 60.0, 80.0] {
         let th = deg.to_radians();
         let (vt, vn) = (speed * th.sin(), speed * th.cos());
-        let a = Body::sphere(2.5e-3, 4000.0).velocity(DVec3::new(vt, 0.0, -vn));
+        let a = ImpactBody::sphere(2.5e-3, 4000.0).velocity(DVec3::new(vt, 0.0, -vn));
         let pair = PairProperties::wall(a.mass, a.radius);
         let got = wall_impact(
             frictional(&sphere, &plane, e, mu, &pair, vn),
@@ -175,7 +175,7 @@ fn test6_spinning_sphere_on_plane() {
         let rigid = Material::new(rho, 1e15, 0.3, 0.5).unwrap();
         let (mu, e, vn, a) = (0.4, 0.5, 0.2, 0.1);
         let w0 = 3.0 * 3.5 * mu * (1.0 + e) * vn / a; // contact point at 3× the threshold
-        let body = Body::sphere(a, rho)
+        let body = ImpactBody::sphere(a, rho)
             .velocity(DVec3::new(0.0, 0.0, -vn))
             .omega(DVec3::new(0.0, w0, 0.0));
         let pair = PairProperties::wall(body.mass, a);
@@ -216,10 +216,10 @@ fn test7_and_8_two_spheres_sliding() {
         ("test 8 sizes 1:2", 0.05, 0.1, 1.0, 0.0, 0.0),
     ];
     for (name, ra, rb, vx, wa, wb) in cases {
-        let a = Body::sphere(ra, 2700.0)
+        let a = ImpactBody::sphere(ra, 2700.0)
             .velocity(DVec3::new(vx, 0.0, -0.5 * vn))
             .omega(DVec3::new(0.0, wa, 0.0));
-        let b = Body::sphere(rb, 2700.0)
+        let b = ImpactBody::sphere(rb, 2700.0)
             .velocity(DVec3::new(0.0, 0.0, 0.5 * vn))
             .omega(DVec3::new(0.0, wb, 0.0));
         let pair = PairProperties::new(a.mass, ra, b.mass, rb);
@@ -280,7 +280,7 @@ fn test5_constant_normal_speed_on_a_plane() {
         let g_star = m.shear_modulus() / (2.0 - nu);
         let (mu, vn, r) = (0.3, 5.0, 1e-5);
         for vt in [20.0, 70.0] {
-            let a = Body::sphere(r, rho).velocity(DVec3::new(vt, 0.0, -vn));
+            let a = ImpactBody::sphere(r, rho).velocity(DVec3::new(vt, 0.0, -vn));
             let law = Frictional::new(
                 Hertz::new(e_star).unwrap(),
                 CundallStrack::new(TangentialStiffness::Mindlin(g_star), mu, mu).unwrap(),

@@ -4,14 +4,14 @@
 
 use glam::DVec3;
 use granular_soft::VelocityVerlet;
-use granular_soft::impact::{Body, sphere_impact};
+use granular_soft::impact::{ImpactBody, sphere_impact};
 use granular_soft::law::{
     CundallStrack, Frictional, LinearSpringDashpot, LinearVariant, PairProperties,
     TangentialStiffness,
 };
 use proptest::prelude::*;
 
-fn energy(b: &Body, v: DVec3, w: DVec3) -> f64 {
+fn energy(b: &ImpactBody, v: DVec3, w: DVec3) -> f64 {
     0.5 * b.mass * v.length_squared()
         + 0.5 * 0.4 * b.mass * b.radius * b.radius * w.length_squared()
 }
@@ -29,8 +29,8 @@ proptest! {
         wa in prop::array::uniform3(-20.0f64..20.0),
         wb in prop::array::uniform3(-20.0f64..20.0),
     ) {
-        let a = Body::sphere(0.1, 1000.0).velocity(DVec3::new(vx, vy, -vn)).omega(DVec3::from_array(wa));
-        let b = Body::sphere(0.1 * ratio, 1000.0).omega(DVec3::from_array(wb));
+        let a = ImpactBody::sphere(0.1, 1000.0).velocity(DVec3::new(vx, vy, -vn)).omega(DVec3::from_array(wa));
+        let b = ImpactBody::sphere(0.1 * ratio, 1000.0).omega(DVec3::from_array(wb));
         let pair = PairProperties::new(a.mass, a.radius, b.mass, b.radius);
         let normal = LinearSpringDashpot::from_restitution(e, 1e-3, pair.effective_mass, LinearVariant::Clipped).unwrap();
         let kt = 2.0 / 7.0 * normal.stiffness();

@@ -5,7 +5,7 @@ use glam::DVec3;
 use granular_core::{Spinless, Spinning, rng};
 use granular_scene::wall::{AxisBox, SceneWall};
 use granular_scene::{Engine, Scene, generate, observables};
-use granular_soft::impact::{Body, wall_impact};
+use granular_soft::impact::{ImpactBody, wall_impact};
 use granular_soft::law::{
     CundallStrack, Frictional, Hertz, LinearSpringDashpot, LinearVariant, PairProperties,
     TangentialStiffness,
@@ -69,7 +69,7 @@ fn elastic_gas_conserves_energy_per_integrator() {
     assert!(se < 1e-2, "symplectic Euler {se}");
 }
 
-fn total_energy(b: &Body, v: DVec3, w: DVec3) -> f64 {
+fn total_energy(b: &ImpactBody, v: DVec3, w: DVec3) -> f64 {
     0.5 * b.mass * v.length_squared()
         + 0.5 * 0.4 * b.mass * b.radius * b.radius * w.length_squared()
 }
@@ -81,8 +81,11 @@ fn grazing_frictional_wall_impact_gains_no_energy() {
     let a = 0.01;
     let speed = 1.0;
     let th = 76f64.to_radians();
-    let body =
-        Body::sphere(a, 2500.0).velocity(DVec3::new(speed * th.sin(), 0.0, -speed * th.cos()));
+    let body = ImpactBody::sphere(a, 2500.0).velocity(DVec3::new(
+        speed * th.sin(),
+        0.0,
+        -speed * th.cos(),
+    ));
     let pair = PairProperties::wall(body.mass, a);
     let e_in = total_energy(&body, body.velocity, body.omega);
     // Linear normal law with a constant tangential spring (k_t = 2/7 k_n).
