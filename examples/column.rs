@@ -65,7 +65,8 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .warm_start(warm)
         .tolerance(1e-10)
         .max_iterations(10_000_000);
-    let mut engine = ContactDynamics::new(scene, Frictionless::constant(0.0)?, settings)?;
+    let mut engine =
+        ContactDynamics::builder(scene, Frictionless::constant(0.0)?, settings).build()?;
     let mut iterations_csv = String::from("step,iterations,residual\n");
     let mut iterations = Vec::with_capacity(steps);
     let mut penetration: f64 = 0.0;

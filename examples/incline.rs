@@ -110,7 +110,8 @@ fn roll<V: ParryVector>(
         .particle(ParticleInit::new(normal * RADIUS, RADIUS))
         .build()?;
     let law = NewtonCoulomb::constant(0.0, mu)?;
-    let mut engine = ContactDynamics::new(scene, law, Settings::new(1e-3).tolerance(1e-12))?;
+    let mut engine =
+        ContactDynamics::builder(scene, law, Settings::new(1e-3).tolerance(1e-12)).build()?;
     let start = engine.scene().particles().positions()[0];
     let mut csv = String::from("t,distance,speed,spin_speed\n");
     for k in 1..=100 {

@@ -73,11 +73,12 @@ fn settling(settings: Settings) -> Pile {
         )
     });
     let scene = boxed(inits, hi);
-    ContactDynamics::new(
+    ContactDynamics::builder(
         scene,
         NewtonCoulomb::constant(0.0, 0.5).expect("law"),
         settings,
     )
+    .build()
     .expect("engine")
 }
 

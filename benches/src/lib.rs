@@ -91,9 +91,5 @@ pub fn hexagonal_pile(
         .tolerance(tolerance)
         .max_iterations(2000)
         .accept_unconverged(true);
-    Ok(ContactDynamics::new(
-        scene,
-        NewtonCoulomb::constant(0.0, 0.5)?,
-        settings,
-    )?)
+    Ok(ContactDynamics::builder(scene, NewtonCoulomb::constant(0.0, 0.5)?, settings).build()?)
 }

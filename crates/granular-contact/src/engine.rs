@@ -4,6 +4,7 @@ use granular_core::{Angular, Spin, Vector, Xoshiro256PlusPlus, rng};
 use granular_scene::wall::{ParryVector, Wall};
 use granular_scene::{BackwardsInTime, Engine, Scene};
 
+use crate::builder::ContactBuilder;
 use crate::contact::{Contact, MAX_PARTICLES, Partner, detect, end_gaps};
 use crate::correction::PositionProjection;
 use crate::error::ContactError;
@@ -86,13 +87,18 @@ struct Saved<V: Vector, S: Spin> {
 }
 
 impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
-    /// An engine at t = 0.
-    ///
-    /// # Errors
-    /// An invalid setting (h ≤ 0, θ outside [½, 1], …), a non-finite particle state, a pair
-    /// or wall overlapping by more than the overlap tolerance (naming them), or a scene with
-    /// Lees–Edwards boundaries (not modelled).
-    pub fn new(scene: Scene<V, S>, law: L, settings: Settings) -> Result<Self, ContactError> {
+    /// An engine of `scene` under `law` with `settings` (the step h among them), to be
+    /// finished by [`ContactBuilder::build`].
+    pub fn builder(scene: Scene<V, S>, law: L, settings: Settings) -> ContactBuilder<V, S, L> {
+        ContactBuilder::new(scene, law, settings)
+    }
+
+    /// The engine at t = 0 ([`ContactBuilder::build`] documents the errors).
+    pub(crate) fn new(
+        scene: Scene<V, S>,
+        law: L,
+        settings: Settings,
+    ) -> Result<Self, ContactError> {
         settings.validate()?;
         check_solver::<S, L>(&settings)?;
         if scene.boundaries().lees_edwards.is_some() {
@@ -150,7 +156,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
     /// impulses to warm-start from.
     ///
     /// # Errors
-    /// An invalid setting, as for [`new`](Self::new).
+    /// An invalid setting, as for [`ContactBuilder::build`].
     pub fn set_settings(&mut self, settings: Settings) -> Result<(), ContactError> {
         settings.validate()?;
         check_solver::<S, L>(&settings)?;

@@ -194,7 +194,7 @@ impl<S: Spin, R: NormalRestitution> ContactLaw<S> for Frictionless<R> {
 /// use granular_scene::{ParticleInit, Scene};
 /// let scene = Scene::<DVec2>::builder().particle(ParticleInit::new(DVec2::ZERO, 1.0)).build().unwrap();
 /// let law = NewtonCoulomb::constant(0.0, 0.5).unwrap();
-/// let engine = ContactDynamics::new(scene, law, Settings::new(1e-3));
+/// let engine = ContactDynamics::builder(scene, law, Settings::new(1e-3)).build();
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct NewtonCoulomb<R = Restitution> {

@@ -49,7 +49,7 @@
 //!     .wall(SceneWall::new(Plane::new(DVec2::ZERO, n)?))
 //!     .particle(ParticleInit::new(n * a, a))
 //!     .build()?;
-//! let mut engine = ContactDynamics::new(scene, NewtonCoulomb::constant(0.0, 0.5)?, Settings::new(1e-3))?;
+//! let mut engine = ContactDynamics::builder(scene, NewtonCoulomb::constant(0.0, 0.5)?, Settings::new(1e-3)).build()?;
 //! let report = engine.advance_to(0.5)?;
 //! let v = engine.scene().particles().velocities()[0].length();
 //! let expected = g * theta.sin() / 1.5;
@@ -58,6 +58,7 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod builder;
 pub mod contact;
 mod correction;
 pub mod engine;
@@ -72,6 +73,7 @@ pub mod settings;
 mod shift;
 mod solver;
 
+pub use builder::ContactBuilder;
 pub use contact::{Contact, Partner};
 pub use engine::ContactDynamics;
 pub use error::ContactError;

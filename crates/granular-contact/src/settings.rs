@@ -6,7 +6,7 @@ use granular_core::params::{in_range, non_negative, positive};
 use crate::error::ContactError;
 
 /// How the engine steps and solves. Built with [`Settings::new`] and refined by the setters;
-/// [`ContactDynamics::new`](crate::ContactDynamics::new) validates every value.
+/// [`ContactBuilder::build`](crate::ContactBuilder::build) validates every value.
 ///
 /// ```
 /// use granular_contact::Settings;

@@ -120,7 +120,7 @@
 //!     .wall(SceneWall::new(Plane::new(DVec2::ZERO, n)?))
 //!     .particle(ParticleInit::new(n * a, a))
 //!     .build()?;
-//! let mut engine = ContactDynamics::new(scene, NewtonCoulomb::constant(0.0, 0.5)?, Settings::new(1e-3))?;
+//! let mut engine = ContactDynamics::builder(scene, NewtonCoulomb::constant(0.0, 0.5)?, Settings::new(1e-3)).build()?;
 //! engine.advance_to(0.5)?;
 //! let v = engine.scene().particles().velocities()[0].length();
 //! assert!((v / 0.5 - g * theta.sin() / 1.5).abs() < 1e-9);

@@ -516,7 +516,9 @@ pub fn contact(o: &Options, step: f64) -> Result<Outcome, String> {
     let scene = ball_scene::<granular::core::Spinless>(o)?;
     let law = Frictionless::constant(o.e).map_err(|e| e.to_string())?;
     let settings = Settings::new(step).tolerance(1e-12);
-    let mut engine = ContactDynamics::new(scene, law, settings).map_err(|e| e.to_string())?;
+    let mut engine = ContactDynamics::builder(scene, law, settings)
+        .build()
+        .map_err(|e| e.to_string())?;
     let band = o.g * step * step;
     let still = 1e-12 * o.g * o.fall_time();
     let mut sampler = Sampler::new(o);

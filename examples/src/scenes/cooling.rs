@@ -293,8 +293,9 @@ pub fn contact(o: &Options, gas: &Gas, step: f64, tolerance: f64) -> Result<Outc
     let h = step / gas.collision_frequency;
     let law = Frictionless::constant(o.e).map_err(|e| e.to_string())?;
     let settings = Settings::new(h).tolerance(tolerance);
-    let mut engine =
-        ContactDynamics::new(gas.scene.clone(), law, settings).map_err(|e| e.to_string())?;
+    let mut engine = ContactDynamics::builder(gas.scene.clone(), law, settings)
+        .build()
+        .map_err(|e| e.to_string())?;
     let times = gas.times(o);
     let (samples, timing) = timed(|| cool(&mut engine, &times));
     let samples = samples?;

@@ -290,7 +290,7 @@ fn solve(o: &Options) -> Result<Cradle, Box<dyn Error>> {
             .tolerance(1e-14)
             .max_iterations(100_000);
         let law = Frictionless::constant(o.restitution)?;
-        let mut engine = ContactDynamics::new(scene.clone(), law, settings)?;
+        let mut engine = ContactDynamics::builder(scene.clone(), law, settings).build()?;
         let time = until_separated(
             "contact dynamics",
             &mut engine,

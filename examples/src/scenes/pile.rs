@@ -307,7 +307,7 @@ fn run_contact(
         // Steps at the cap are counted below, not an error.
         .accept_unconverged(true);
     let law = contact::NewtonCoulomb::constant(0.0, options.mu)?;
-    let mut engine = ContactDynamics::new(pour.scene()?, law, settings)?;
+    let mut engine = ContactDynamics::builder(pour.scene()?, law, settings).build()?;
     let mut csv = String::from(
         "t,iterations,residual,contacts,sticking,sliding,solver_penetration,max_penetration,correction_sweeps,kinetic_energy\n",
     );

@@ -286,7 +286,9 @@ pub fn contact(o: &Options, step: f64, tolerance: f64) -> Result<Outcome, String
     let settings = Settings::new(step)
         .tolerance(tolerance)
         .max_iterations(5000);
-    let mut engine = ContactDynamics::new(scene, law, settings).map_err(|e| e.to_string())?;
+    let mut engine = ContactDynamics::builder(scene, law, settings)
+        .build()
+        .map_err(|e| e.to_string())?;
     let (run, timing) = timed(|| settle(&mut engine, o.t_end, &s, |_| Ok(())));
     let (time_to_rest, final_kinetic_energy) = run?;
     let floor: f64 = engine

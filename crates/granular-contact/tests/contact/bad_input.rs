@@ -19,7 +19,7 @@ fn engine(
     scene: Scene<DVec2, Spinless>,
     settings: Settings,
 ) -> Result<ContactDynamics<DVec2, Spinless, Frictionless>, ContactError> {
-    ContactDynamics::new(scene, Frictionless::constant(0.5).unwrap(), settings)
+    ContactDynamics::builder(scene, Frictionless::constant(0.5).unwrap(), settings).build()
 }
 
 #[test]

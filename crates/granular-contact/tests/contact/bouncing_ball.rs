@@ -29,8 +29,9 @@ fn drop<V: ParryVector>(e: f64, h: f64) -> (f64, usize, f64, f64) {
         .build()
         .unwrap();
     let settings = Settings::new(h).tolerance(1e-12);
-    let mut engine =
-        ContactDynamics::new(scene, Frictionless::constant(e).unwrap(), settings).unwrap();
+    let mut engine = ContactDynamics::builder(scene, Frictionless::constant(e).unwrap(), settings)
+        .build()
+        .unwrap();
     let t_tot = (2.0 * DROP / G).sqrt() * (1.0 + e) / (1.0 - e);
     let (mut rest_since, mut bounces, mut falling, mut penetration) = (0.0, 0, true, 0.0f64);
     while engine.time() < 2.0 * t_tot {

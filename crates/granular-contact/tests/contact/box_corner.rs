@@ -22,11 +22,12 @@ fn both_faces_of_the_corner_carry_their_share() {
         .particle(ParticleInit::new(DVec2::splat(a), a).mass(Mass::Given(2.0)))
         .build()
         .unwrap();
-    let mut engine = ContactDynamics::new(
+    let mut engine = ContactDynamics::builder(
         scene,
         Frictionless::constant(0.0).unwrap(),
         Settings::new(h).tolerance(1e-12),
     )
+    .build()
     .unwrap();
     let report = engine.advance_to(0.1).unwrap();
     let m = engine.scene().particles().mass(0);
@@ -74,7 +75,9 @@ fn walls_report_the_forces_they_take() {
         .unwrap();
     let settings = Settings::new(1e-3).tolerance(1e-12).max_iterations(100_000);
     let mut engine =
-        ContactDynamics::new(scene, Frictionless::constant(0.0).unwrap(), settings).unwrap();
+        ContactDynamics::builder(scene, Frictionless::constant(0.0).unwrap(), settings)
+            .build()
+            .unwrap();
     engine.advance_to(0.05).unwrap();
     let f = engine.wall_forces();
     let weight = gravity * (m * n as f64);

@@ -30,7 +30,9 @@ fn hang(c: f64, t: f64) -> (f64, DVec2) {
     let start = scene.particles().positions().to_vec();
     let law = Cohesive::new(NewtonCoulomb::constant(0.0, 0.5).unwrap(), c, 1e-3 * A).unwrap();
     let settings = Settings::new(1e-3).tolerance(1e-12).max_iterations(100_000);
-    let mut engine = ContactDynamics::new(scene, law, settings).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, settings)
+        .build()
+        .unwrap();
     let report = engine.advance_to(t).unwrap();
     eprintln!(
         "c = {c:.2}: {} steps, {} sweeps (max {}), residual ≤ {:.1e}",

@@ -18,11 +18,12 @@ fn one_escaping_particle_does_not_blow_up_the_grid() {
         .collect();
     inits.push(ParticleInit::new(DVec3::new(1e15, 0.0, 0.0), 0.5).velocity(DVec3::X));
     let scene = Scene::<DVec3>::builder().particles(inits).build().unwrap();
-    let mut engine = ContactDynamics::new(
+    let mut engine = ContactDynamics::builder(
         scene,
         Frictionless::constant(0.0).unwrap(),
         Settings::new(1e-3),
     )
+    .build()
     .unwrap();
     let start = std::time::Instant::now();
     let report = engine.advance_to(0.01).unwrap();
@@ -46,11 +47,12 @@ fn periodic_box_shorter_than_twice_the_reach_is_refused() {
         .particle(ParticleInit::new(DVec2::new(3.0, 5.0), 1.0))
         .build()
         .unwrap();
-    let engine = ContactDynamics::new(
+    let engine = ContactDynamics::builder(
         scene,
         Frictionless::constant(0.0).unwrap(),
         Settings::new(1e-3),
-    );
+    )
+    .build();
     assert!(
         matches!(
             engine,

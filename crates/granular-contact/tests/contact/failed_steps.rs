@@ -34,7 +34,9 @@ fn pile() -> Pile {
         .build()
         .unwrap();
     let mut engine =
-        ContactDynamics::new(scene, NewtonCoulomb::constant(0.0, 0.5).unwrap(), loose()).unwrap();
+        ContactDynamics::builder(scene, NewtonCoulomb::constant(0.0, 0.5).unwrap(), loose())
+            .build()
+            .unwrap();
     // Into dense contact: loaded contacts, warm-start impulses and spins.
     engine.advance_to(3.0).unwrap();
     engine
@@ -125,7 +127,9 @@ fn diverged_step_changes_nothing() {
         .build()
         .unwrap();
     let mut engine =
-        ContactDynamics::new(scene, NewtonCoulomb::constant(0.5, 0.5).unwrap(), loose()).unwrap();
+        ContactDynamics::builder(scene, NewtonCoulomb::constant(0.5, 0.5).unwrap(), loose())
+            .build()
+            .unwrap();
     let p = engine.scene().particles();
     let (x, v, w) = (
         p.positions().to_vec(),

@@ -27,7 +27,9 @@ fn tall_stack_of_100_converges() {
         .unwrap();
     let settings = Settings::new(1e-3).tolerance(1e-10).max_iterations(400_000);
     let mut engine =
-        ContactDynamics::new(scene, Frictionless::constant(0.0).unwrap(), settings).unwrap();
+        ContactDynamics::builder(scene, Frictionless::constant(0.0).unwrap(), settings)
+            .build()
+            .unwrap();
     let cold = engine.step().unwrap();
     let warm = engine.advance_to(0.02).unwrap();
     let m = engine.scene().particles().mass(0);
@@ -71,7 +73,9 @@ fn check_hexagonal<V: ParryVector, S: Spin, L: granular_contact::ContactLaw<S>>(
         .tolerance(1e-8)
         .max_iterations(100_000)
         .overlap_tolerance(1e-9);
-    let mut engine = ContactDynamics::new(scene, law, settings).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, settings)
+        .build()
+        .unwrap();
     let report = engine.advance_to(20.0 * h).unwrap();
     let total_mass: f64 = (0..n).map(|i| engine.scene().particles().mass(i)).sum();
     let wall_impulse: f64 = engine

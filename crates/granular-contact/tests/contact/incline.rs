@@ -44,7 +44,9 @@ fn release<V: ParryVector>(theta: f64, mu: f64, h: f64, scheme: f64) -> Outcome 
         .unwrap();
     let settings = Settings::new(h).theta(scheme).tolerance(1e-12);
     let law = NewtonCoulomb::constant(0.0, mu).unwrap();
-    let mut engine = ContactDynamics::new(scene, law, settings).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, settings)
+        .build()
+        .unwrap();
     let report = engine.advance_to(DURATION).unwrap();
     let p = engine.scene().particles();
     let v = p.velocities()[0].dot(downhill);

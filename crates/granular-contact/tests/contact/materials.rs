@@ -37,7 +37,9 @@ fn each_disk_on_an_incline_feels_its_own_pair_friction() {
         .build()
         .unwrap();
     let law = PairwiseNewtonCoulomb::from_materials(scene.materials()).unwrap();
-    let mut engine = ContactDynamics::new(scene, law, Settings::new(1e-3)).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, Settings::new(1e-3))
+        .build()
+        .unwrap();
     engine.advance_to(t).unwrap();
     let v = engine.scene().particles().velocities();
     let rolling = g * theta.sin() / 1.5;
@@ -78,8 +80,9 @@ fn impacts_take_the_pair_restitution() {
         .build()
         .unwrap();
     let law = PairwiseNewtonCoulomb::from_materials(scene.materials()).unwrap();
-    let mut engine =
-        ContactDynamics::new(scene, law, Settings::new(1e-3).tolerance(1e-14)).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, Settings::new(1e-3).tolerance(1e-14))
+        .build()
+        .unwrap();
     engine.advance_to(0.3).unwrap();
     let v = engine.scene().particles().velocities();
     eprintln!(

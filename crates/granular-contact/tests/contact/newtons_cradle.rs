@@ -26,7 +26,9 @@ fn simultaneous_impact_gives_minus_a_third_two_thirds_two_thirds() {
         .unwrap();
     let settings = Settings::new(1e-3).tolerance(1e-14).max_iterations(10_000);
     let mut engine =
-        ContactDynamics::new(scene, Frictionless::constant(1.0).unwrap(), settings).unwrap();
+        ContactDynamics::builder(scene, Frictionless::constant(1.0).unwrap(), settings)
+            .build()
+            .unwrap();
     let before = (
         observables::momentum(engine.scene().particles()),
         observables::kinetic_energy(engine.scene().particles()),

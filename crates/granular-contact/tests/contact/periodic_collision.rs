@@ -22,7 +22,9 @@ fn elastic_collision_through_the_periodic_boundary_exchanges_velocities() {
         .unwrap();
     let settings = Settings::new(1e-3).tolerance(1e-14);
     let mut engine =
-        ContactDynamics::new(scene, Frictionless::constant(1.0).unwrap(), settings).unwrap();
+        ContactDynamics::builder(scene, Frictionless::constant(1.0).unwrap(), settings)
+            .build()
+            .unwrap();
     engine.advance_to(1.0).unwrap();
     let p = engine.scene().particles();
     let (v0, v1) = (p.velocities()[0], p.velocities()[1]);

@@ -208,7 +208,9 @@ struct Case<V: Space> {
 
 fn run<V: Space>(seed: u64, settings: impl Fn(Settings) -> Settings) -> Case<V> {
     let (scene, law, base) = random_case::<V>(seed);
-    let mut engine = ContactDynamics::new(scene, law, settings(base)).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, settings(base))
+        .build()
+        .unwrap();
     for _ in 1..STEPS {
         engine.step().unwrap();
     }

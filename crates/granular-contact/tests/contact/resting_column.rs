@@ -36,7 +36,9 @@ fn column_with(n: usize, settings: Settings) -> Column {
         }))
         .build()
         .unwrap();
-    ContactDynamics::new(scene, Frictionless::constant(0.0).unwrap(), settings).unwrap()
+    ContactDynamics::builder(scene, Frictionless::constant(0.0).unwrap(), settings)
+        .build()
+        .unwrap()
 }
 
 /// Impulse carried by the contact under bead i.
@@ -140,7 +142,9 @@ fn frictional_column_of_spheres_in_3d() {
         .unwrap();
     let settings = Settings::new(H).tolerance(1e-12).max_iterations(100_000);
     let mut engine =
-        ContactDynamics::new(scene, NewtonCoulomb::constant(0.0, 0.5).unwrap(), settings).unwrap();
+        ContactDynamics::builder(scene, NewtonCoulomb::constant(0.0, 0.5).unwrap(), settings)
+            .build()
+            .unwrap();
     let report = engine.advance_to(20.0 * H).unwrap();
     let mut worst: f64 = 0.0;
     for c in engine.contacts() {
@@ -266,11 +270,12 @@ fn overlaps_close_within_one_step_for_theta_one_and_one_half() {
             .build()
             .unwrap();
         let settings = Settings::new(H).theta(theta).tolerance(1e-12);
-        let mut engine = ContactDynamics::new(
+        let mut engine = ContactDynamics::builder(
             scene,
             Frictionless::constant(0.0).unwrap(),
             settings.overlap_tolerance(2.0 * overlap),
         )
+        .build()
         .unwrap();
         engine.set_settings(settings).unwrap();
         let report = engine.step().unwrap();

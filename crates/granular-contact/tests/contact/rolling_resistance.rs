@@ -29,9 +29,13 @@ fn disk_stops_within_the_rolling_distance() {
     let law = Rolling::new(NewtonCoulomb::constant(0.0, 0.5).unwrap(), mu_r).unwrap();
     let settings = Settings::new(h).tolerance(1e-12);
     assert!(
-        ContactDynamics::new(scene.clone(), law.clone(), settings.solver(Solver::Jacobi)).is_err()
+        ContactDynamics::builder(scene.clone(), law.clone(), settings.solver(Solver::Jacobi))
+            .build()
+            .is_err()
     );
-    let mut engine = ContactDynamics::new(scene, law, settings).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, settings)
+        .build()
+        .unwrap();
     let q = 0.5;
     let (t_stop, d) = (
         (1.0 + q) * v0 / (mu_r * g),

@@ -67,7 +67,9 @@ struct Settled {
 
 fn settle(n: usize, width: usize, settings: Settings, steps: usize) -> Settled {
     let law = NewtonCoulomb::constant(0.0, 0.5).unwrap();
-    let mut engine = ContactDynamics::new(pile(n, width), law, settings).unwrap();
+    let mut engine = ContactDynamics::builder(pile(n, width), law, settings)
+        .build()
+        .unwrap();
     let mut s = Settled {
         penetration: 0.0,
         solver_penetration: 0.0,

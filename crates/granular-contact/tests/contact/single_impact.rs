@@ -46,7 +46,9 @@ fn agrees_with_walton_coulomb_in_2d() {
             .unwrap();
         let settings = Settings::new(1e-3).tolerance(1e-14);
         let mut engine =
-            ContactDynamics::new(scene, NewtonCoulomb::constant(e, mu).unwrap(), settings).unwrap();
+            ContactDynamics::builder(scene, NewtonCoulomb::constant(e, mu).unwrap(), settings)
+                .build()
+                .unwrap();
         engine.step().unwrap();
         let p = engine.scene().particles();
         let mut bi = Body::spinning(mi, ai, qi, vi, w).unwrap();
@@ -85,11 +87,12 @@ fn agrees_with_walton_coulomb_in_3d() {
         )
         .build()
         .unwrap();
-    let mut engine = ContactDynamics::new(
+    let mut engine = ContactDynamics::builder(
         scene,
         NewtonCoulomb::constant(e, mu).unwrap(),
         Settings::new(1e-3).tolerance(1e-14),
     )
+    .build()
     .unwrap();
     engine.step().unwrap();
     let p = engine.scene().particles();

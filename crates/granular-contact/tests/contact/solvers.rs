@@ -44,7 +44,9 @@ fn settled_pile() -> Pile {
         .max_iterations(20_000)
         .position_correction(1e-6);
     let mut engine =
-        ContactDynamics::new(scene, Frictionless::constant(0.0).unwrap(), settings).unwrap();
+        ContactDynamics::builder(scene, Frictionless::constant(0.0).unwrap(), settings)
+            .build()
+            .unwrap();
     engine.advance_to(7.0).unwrap();
     engine
 }

@@ -28,11 +28,12 @@ fn largest_gap(gamma: f64) -> f64 {
         .build()
         .unwrap();
     let h = 1e-5;
-    let mut engine = ContactDynamics::new(
+    let mut engine = ContactDynamics::builder(
         scene,
         Frictionless::constant(0.0).unwrap(),
         Settings::new(h).tolerance(1e-12),
     )
+    .build()
     .unwrap();
     let (mut gap_max, mut penetration) = (0.0f64, 0.0f64);
     while engine.time() < 1.0 {
@@ -73,11 +74,12 @@ fn plate_at_constant_velocity_carries_the_ball() {
         .build()
         .unwrap();
     let h = 1e-3;
-    let mut engine = ContactDynamics::new(
+    let mut engine = ContactDynamics::builder(
         scene,
         Frictionless::constant(0.0).unwrap(),
         Settings::new(h).tolerance(1e-12),
     )
+    .build()
     .unwrap();
     let report = engine.advance_to(0.5).unwrap();
     let p = engine.scene().particles();
