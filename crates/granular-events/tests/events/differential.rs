@@ -13,7 +13,7 @@ use granular_collision::{
 use granular_core::{Friction, Restitution, Spin, Spinless, Spinning, TangentialRestitution};
 use granular_events::{CollapsePolicy, EventDriven, EventKind};
 use granular_scene::wall::{AxisBox, Motion, ParryWall, Plane};
-use granular_scene::{Engine, Mass, ParryVector, ParticleInit, Scene, SceneWall};
+use granular_scene::{Engine, Mass, ParryVector, ParticleInit, Scene, SceneWall, Wall};
 use proptest::prelude::*;
 use proptest::test_runner::TestCaseError;
 
@@ -32,7 +32,8 @@ pub struct Setup {
     /// 0: open space, 1: periodic with many cells, 2: periodic with two or three cells
     /// per axis, 3: (3D) a column periodic along x and z with a single cell per axis.
     pub periodic: u8,
-    /// 0: none, 1: a floor plane, 2: a box, 3: (3D) a parry cuboid floor.
+    /// 0: none, 1: a floor plane, 2: a box, 3: (3D) a parry cuboid floor, and in a wide
+    /// region a tilted parry cube.
     pub walls: u8,
     /// 0: fixed, 1: moving at constant velocity, 2: vibrating.
     pub motion: u8,
@@ -97,14 +98,8 @@ fn scene<V: Floor, S: Spin>(s: &Setup) -> Option<Scene<V, S>> {
     } else {
         s.periodic
     };
-    // Parry walls only under gravity (2D has no parry floor here): without gravity the
-    // engine takes parry's ball cast, which stops up to ~1e-7 short of contact, beyond
-    // the 1e-9 of this comparison (a known limit of that query, not checked here).
-    let walls = if s.walls == 3 && (dim == 2 || !s.gravity) {
-        1
-    } else {
-        s.walls
-    };
+    // Parry floors in 3D only (2D has no parry floor here), with and without gravity.
+    let walls = if s.walls == 3 && dim == 2 { 1 } else { s.walls };
     // Region: about 15 % packing for the particles, at least 2.1 d_max per periodic axis.
     let volume: f64 = radii.iter().map(|a| 4.0 * a.powi(dim as i32)).sum::<f64>() / 0.15;
     let mut side = V::splat(volume.powf(1.0 / dim as f64).max(2.0 * d_max));
@@ -164,6 +159,7 @@ fn scene<V: Floor, S: Spin>(s: &Setup) -> Option<Scene<V, S>> {
     };
     // Keep particles away from where a moving wall will be (0.3 above the floor).
     let lift = if s.motion == 0 { 0.0 } else { 0.3 };
+    let mut obstacles: Vec<SceneWall<V>> = Vec::new();
     match walls {
         1 => {
             b = b.wall(SceneWall::new(
@@ -188,6 +184,13 @@ fn scene<V: Floor, S: Spin>(s: &Setup) -> Option<Scene<V, S>> {
         }
         3 => {
             b = b.wall(SceneWall::new(V::parry_floor()?.moving(motion)));
+            // A tilted block in the middle of a wide region: contacts at its faces, edges
+            // and corners, where parry's cast alone misses the contact time by ~1e-9.
+            if periodic <= 1 {
+                let block = SceneWall::new(V::parry_block(side * 0.5, 0.4 * d_max)?.moving(motion));
+                b = b.wall(block.clone());
+                obstacles.push(block);
+            }
         }
         _ => {}
     }
@@ -227,7 +230,7 @@ fn scene<V: Floor, S: Spin>(s: &Setup) -> Option<Scene<V, S>> {
                     }
                 }
                 d.length() > (a + b) * 1.001
-            });
+            }) && obstacles.iter().all(|w| w.contact(x, a, 0.0).gap > 0.01);
             if clear {
                 ok = Some(x);
                 break;
@@ -257,10 +260,16 @@ fn scene<V: Floor, S: Spin>(s: &Setup) -> Option<Scene<V, S>> {
 pub trait Floor: ParryVector {
     /// A wide slab with its top face at y = 0, if the dimension has one.
     fn parry_floor() -> Option<ParryWall<Self>>;
+    /// A tilted cube of half side `half` centred at `centre`, if the dimension has one.
+    fn parry_block(centre: Self, half: f64) -> Option<ParryWall<Self>>;
 }
 
 impl Floor for DVec2 {
     fn parry_floor() -> Option<ParryWall<Self>> {
+        None
+    }
+
+    fn parry_block(_: Self, _: f64) -> Option<ParryWall<Self>> {
         None
     }
 }
@@ -269,6 +278,12 @@ impl Floor for DVec3 {
     fn parry_floor() -> Option<ParryWall<Self>> {
         let shape = parry3d_f64::shape::Cuboid::new(DVec3::new(1e3, 1.0, 1e3));
         let pose = parry3d_f64::math::Pose::from_translation(DVec3::new(0.0, -1.0, 0.0));
+        Some(ParryWall::<DVec3>::new(shape, pose))
+    }
+
+    fn parry_block(centre: Self, half: f64) -> Option<ParryWall<Self>> {
+        let shape = parry3d_f64::shape::Cuboid::new(DVec3::splat(half));
+        let pose = parry3d_f64::math::Pose::new(centre, DVec3::new(0.3, 0.5, 0.2));
         Some(ParryWall::<DVec3>::new(shape, pose))
     }
 }

@@ -17,6 +17,7 @@ mod immovable_bodies;
 mod index_arguments;
 mod mcnamara_young_collapse;
 mod newtons_cradle;
+mod parry_contact_time;
 mod periodic_images;
 mod reference;
 mod remedies_keep_friction;

@@ -179,6 +179,35 @@ impl<V: ParryVector> ParryWall<V> {
         &self.pose
     }
 
+    /// parry's ball cast misses the contact by up to ~10⁻⁷ of the time (the tolerance of
+    /// its iterative cast: short of it on a face, past it at an edge); Newton's method on
+    /// the exact gap along the straight relative path takes the time to the root. The gap's derivative is
+    /// (v − u)·n (its gradient with respect to the centre is the contact normal), so one
+    /// step is exact on a face and the steps converge quadratically at an edge or vertex.
+    /// Along a line the distance to a convex shape is convex in time, so a step from
+    /// before the root (gap > 0) does not overshoot it and one from past it lands before
+    /// it; for a non-convex shape a step is kept only if it shrinks |gap|, so the answer
+    /// is never worse than parry's.
+    fn newton_to_contact(&self, f: &Flight<V>, relative: V, t_cast: f64) -> f64 {
+        /// Enough for quadratic convergence from 10⁻⁷ to roundoff, with one to spare.
+        const STEPS: usize = 4;
+        let mut t = t_cast;
+        let mut c = self.contact(f.position_at(t), f.radius, t);
+        for _ in 0..STEPS {
+            let rate = relative.dot(c.normal);
+            if rate >= 0.0 || rate.is_nan() || c.gap == 0.0 {
+                break;
+            }
+            let next = (t - c.gap / rate).max(f.t0);
+            let cn = self.contact(f.position_at(next), f.radius, next);
+            if cn.gap.is_nan() || cn.gap.abs() >= c.gap.abs() {
+                break;
+            }
+            (t, c) = (next, cn);
+        }
+        t
+    }
+
     #[inline]
     fn pose_at(&self, t: f64) -> V::Pose {
         match self.motion {
@@ -226,7 +255,7 @@ impl<V: ParryVector> Wall<V> for ParryWall<V> {
                 relative,
                 horizon - f.t0,
             ) {
-                Some(s) => Impact::At(f.t0 + s),
+                Some(s) => Impact::At(self.newton_to_contact(f, relative, f.t0 + s)),
                 None => Impact::NoneBefore(horizon),
             };
         }
