@@ -29,4 +29,5 @@ mod spatial_renumbering;
 mod species_laws;
 mod step_limits;
 mod uniform_shear;
+mod viscoelastic_cooling;
 mod walls_and_gravity;
