@@ -13,6 +13,7 @@ use proptest::prelude::*;
 /// The reference: unfolded positions r_i(t) = r_i + v_i (t − t_i) in the plane of all
 /// images; particle j's image (k, m, z) sits at r_j + k L_y ŷ + (k γ̇ L_y t + m L_x) x̂ +
 /// z L_z ẑ and moves at v_j + k γ̇ L_y x̂.
+#[derive(Clone)]
 struct Reference<V> {
     /// Position of each particle at its own time `stamp` (moved only when it collides, so
     /// free flight adds no roundoff).
@@ -25,6 +26,8 @@ struct Reference<V> {
     rate: f64,
     e: f64,
     time: f64,
+    /// The normal approach speed of the last collision.
+    approach: f64,
 }
 
 impl<V: ParryVector> Reference<V> {
@@ -113,6 +116,27 @@ impl<V: ParryVector> Reference<V> {
         self.time = t;
     }
 
+    /// Finds and applies the next collision, in slices of one time unit (the speeds stay
+    /// of order γ̇ L + 1, a few boxes per unit): (time, i, j).
+    fn advance(&mut self) -> (f64, usize, usize) {
+        let (t, i, j, k, m, z) = loop {
+            if let Some(c) = self.next(1.0) {
+                break c;
+            }
+            let later = self.time + 1.0;
+            self.drift(later);
+        };
+        self.collide(t, i, j, k, m, z);
+        (t, i, j)
+    }
+
+    /// The largest unfolded coordinate now, which sets the reference's roundoff.
+    fn extent(&self) -> f64 {
+        (0..self.pos.len())
+            .map(|q| self.at(q, self.time).abs().max_element())
+            .fold(0.0, f64::max)
+    }
+
     /// Moves everyone to `t` and applies the collision of i with image (k, m, z) of j.
     fn collide(&mut self, t: f64, i: usize, j: usize, k: f64, m: f64, z: f64) {
         self.drift(t);
@@ -124,6 +148,7 @@ impl<V: ParryVector> Reference<V> {
         let d = self.pos[i] - self.pos[j] - shift;
         let n = d / d.length();
         let g = (self.vel[i] - self.vel[j] - kick).dot(n);
+        self.approach = g.abs();
         let reduced = self.mass[i] * self.mass[j] / (self.mass[i] + self.mass[j]);
         let impulse = n * (-(1.0 + self.e) * reduced * g);
         self.vel[i] += impulse / self.mass[i];
@@ -180,14 +205,46 @@ fn scene<V: ParryVector>(
     Some((scene, masses))
 }
 
+/// The proptest seed.
+const SEED: u64 = 0x7368_6561_7265_6421;
+
+/// Unit roundoff u = 2⁻⁵³.
+const UNIT: f64 = f64::EPSILON / 2.0;
+
+/// Relative size of the shadow run's perturbation of the start positions.
+const NUDGE: f64 = 1e-15;
+
+/// Safety factor on the roundoff the shadow run predicts (derivation at [`agree`]).
+const SAFETY: f64 = 256.0;
+
 /// The first 10 collisions of the engine and the reference: the same pairs at the same
-/// times (1e-7 relative), then the same folded positions (1e-6 of the distance travelled)
-/// and velocities (1e-5 of the speed: a contact point off by δ turns the normal by δ/σ).
-/// The engine computes in folded coordinates of the box's size, the reference in unfolded
-/// ones that grow with γ̇ L t, whose roundoff is tens of times larger, and sheared
-/// collisions amplify it by up to ten per collision: measured, the two part by up to
-/// ≈ 1.4e-8 in ten collisions. A missed image or a wrong kick shows as an O(1) difference
-/// (as the reference's own first, too narrow, image blocks did).
+/// times, then the same folded positions and velocities, each to a tolerance derived from
+/// the roundoff growth of the scene itself.
+///
+/// Derivation. A gas of convex bodies amplifies a perturbation of its state by a factor
+/// Λ per collision (more at a near-graze), so an error δ at the start is δ Λ^K after K
+/// collisions. The shadow run measures that growth: a second reference whose start
+/// positions are moved by δ = 10⁻¹⁵ L (random directions), whose differences D_K from the
+/// reference (collision time, positions, velocities) are δ·A_K with A_K = Λ^K the scene's
+/// own amplification through the same collisions. Engine and reference differ by the
+/// roundoff of their arithmetic, injected at every collision rather than once: at most
+/// ε = u X per coordinate (X the largest unfolded coordinate of the reference, which
+/// grows with γ̇ L t, u = 2⁻⁵³) per operation, through the dozen or so operations of a
+/// root and an impulse. Each injection at collision j grows by A_K/A_j afterwards; with
+/// Λ ≥ 1 the sum over j ≤ K is at most K·A_K, so the difference is at most
+/// c K (ε/δ) D_K with c ≈ 25 roundings per collision (the quadratic's b, c and
+/// discriminant, the root, the advance to contact, the normal and the impulse, in 3D):
+/// the tolerance is SAFETY·(ε/δ)·D_K with SAFETY = 256 ≈ 25·10. D_K is the largest
+/// difference over all particles (one particle's can be small by the chance of its
+/// direction); a position difference ε along the line of centres moves a contact time by
+/// ε/g_n (g_n the normal approach speed), which converts it for the times. Roundoff the
+/// perturbation does not see (the engine's folded coordinates) is smaller, ulp of L
+/// rather than of X; a floor of 8 ulp covers the first collision. Measured over the 64
+/// fixed scenes and the stored regressions: the largest difference is 0.52 of its
+/// tolerance; the median tolerances are 1.5e-11 of t in time and 3.6e-10 of 1 + |v| in
+/// velocity, 10⁴ below the former fixed bounds (1e-7, 1e-5), looser only in the few
+/// scenes whose shadow shows a near-graze amplifying 1e-15 to 1e-4. A missed image or a
+/// wrong kick shows as an O(1) difference.
 fn agree<V: ParryVector>(n: usize, side: f64, rate: f64, e: f64, seed: u64) {
     let Some((scene, masses)) = scene::<V>(n, side, rate, seed) else {
         return;
@@ -203,20 +260,38 @@ fn agree<V: ParryVector>(n: usize, side: f64, rate: f64, e: f64, seed: u64) {
         rate,
         e,
         time: 0.0,
+        approach: 0.0,
     };
+    let delta = NUDGE * reference.length.max_element();
+    let mut shadow = reference.clone();
+    let mut h = seed ^ 0x5DEE_CE66_D1CE_4E5B;
+    for x in &mut shadow.pos {
+        let dir = V::from_fn(|_| {
+            h = h.wrapping_mul(6_364_136_223_846_793_005).wrapping_add(1);
+            (h >> 11) as f64 / (1u64 << 53) as f64 - 0.5
+        });
+        *x += dir * (delta / dir.length());
+    }
     let bounds = *scene.boundaries();
     let law = PerfectSlip::new(Restitution::new(e).unwrap());
     let mut engine = EventDriven::builder(scene, law).build().unwrap();
-    let mut collisions = 0;
-    while collisions < 10 {
-        // Slices of one time unit (the speeds stay of order γ̇ L + 1, a few boxes per unit).
-        let (t, i, j, k, m, z) = loop {
-            if let Some(c) = reference.next(1.0) {
-                break c;
-            }
-            let later = reference.time + 1.0;
-            reference.drift(later);
-        };
+    let (mut extent, mut dx_shadow, mut worst): (f64, f64, f64) = (0.0, 0.0, 0.0);
+    let (mut loosest_t, mut loosest_v): (f64, f64) = (0.0, 0.0);
+    for collision in 0..10 {
+        let (t, i, j) = reference.advance();
+        let (_, is, js) = shadow.advance();
+        assert_eq!(
+            (is, js),
+            (i, j),
+            "collision {collision}: the shadow run took another pair; roundoff alone changes \
+             this scene's collisions"
+        );
+        extent = extent.max(reference.extent());
+        // The shadow's largest position difference so far (at least δ): a position error
+        // ε along the line of centres moves the contact time by ε/g_n.
+        dx_shadow = (0..n)
+            .map(|q| (shadow.at(q, t) - reference.at(q, t)).length())
+            .fold(dx_shadow, f64::max);
         let event = loop {
             let ev = engine
                 .step(f64::INFINITY)
@@ -226,17 +301,29 @@ fn agree<V: ParryVector>(n: usize, side: f64, rate: f64, e: f64, seed: u64) {
                 break (ev.time, i.min(j), i.max(j));
             }
         };
+        let scale = SAFETY * UNIT * extent / delta;
+        let tol = scale * dx_shadow / reference.approach + 8.0 * UNIT * t;
         assert!(
-            (event.0 - t).abs() <= 1e-7 * t.max(1.0) && (event.1, event.2) == (i, j),
-            "collision {collisions}: engine {event:?}, reference ({t}, {i}, {j})"
+            (event.0 - t).abs() <= tol && (event.1, event.2) == (i, j),
+            "collision {collisions}: engine {event:?}, reference ({t}, {i}, {j}), tolerance {tol:e}",
+            collisions = collision
         );
-        reference.collide(t, i, j, k, m, z);
-        collisions += 1;
+        worst = worst.max((event.0 - t).abs() / tol);
+        loosest_t = loosest_t.max(tol / t);
     }
     let t = reference.time;
+    let scale = SAFETY * UNIT * extent / delta;
     // The engine's clock may stand a few ulp past the reference's.
     engine.advance_to(t.max(engine.time())).unwrap();
     let got = engine.scene().particles();
+    // The scene's amplification: the largest shadow difference over all particles (one
+    // particle's own can be small by the chance of its direction).
+    let dx_shadow = (0..n)
+        .map(|q| (shadow.at(q, t) - reference.at(q, t)).length())
+        .fold(dx_shadow, f64::max);
+    let dv_shadow = (0..n)
+        .map(|q| (shadow.vel[q] - reference.vel[q]).length())
+        .fold(0.0, f64::max);
     for q in 0..n {
         let (mut x, mut v) = (reference.at(q, t), reference.vel[q]);
         bounds.wrap(&mut x, &mut v, t);
@@ -246,22 +333,36 @@ fn agree<V: ParryVector>(n: usize, side: f64, rate: f64, e: f64, seed: u64) {
             let l = bounds.lengths().get(ax);
             dx.set(ax, dx.get(ax) - l * (dx.get(ax) / l).round());
         }
-        // Times agree to 1e-7 relative, positions to 1e-6 of the distance travelled.
-        let travel = 1.0 + t * reference.vel.iter().map(|v| v.length()).fold(0.0, f64::max);
+        let dv = (got.velocities()[q] - v).length();
+        // The engine stands up to a few ulp of t past the reference: that much flight too.
+        let tol_x = scale * dx_shadow + 8.0 * UNIT * (extent + t * (1.0 + v.length()));
+        let tol_v = scale * dv_shadow + 8.0 * UNIT * (1.0 + v.length());
         assert!(
-            dx.length() < 1e-7 * travel,
-            "particle {q}: position off by {dx:?}"
+            dx.length() <= tol_x,
+            "particle {q}: position off by {dx:?}, tolerance {tol_x:e}"
         );
         assert!(
-            (got.velocities()[q] - v).length() < 1e-5 * (1.0 + v.length()),
-            "particle {q}: velocity {:?} vs {v:?}",
+            dv <= tol_v,
+            "particle {q}: velocity {:?} vs {v:?}, tolerance {tol_v:e}",
             got.velocities()[q]
         );
+        worst = worst.max(dx.length() / tol_x).max(dv / tol_v);
+        loosest_v = loosest_v.max(tol_v / (1.0 + v.length()));
     }
+    eprintln!(
+        "sheared {}D n = {n}: worst difference / tolerance {worst:.2e}; loosest tolerances \
+         {loosest_t:.1e} of t, {loosest_v:.1e} of 1 + |v|",
+        V::DIM
+    );
 }
-
 proptest! {
-    #![proptest_config(ProptestConfig::with_cases(32))]
+    // Fixed draws: the same scenes on every run, so the tolerance's margin is the one
+    // recorded in docs/validation.md (the stored regressions run first).
+    #![proptest_config(ProptestConfig {
+        cases: 32,
+        rng_seed: proptest::test_runner::RngSeed::Fixed(SEED),
+        ..ProptestConfig::default()
+    })]
 
     #[test]
     fn sheared_disks_agree_with_the_reference(
