@@ -1,7 +1,7 @@
 //! The discharge of the silo through its orifice, the disks that leave re-entering at the
 //! top through a periodic vertical axis.
 
-use granular::contact::{ContactDynamics, Frictional, Settings};
+use granular::contact::{ContactDynamics, NewtonCoulomb, Settings};
 use granular::core::rand::RngExt;
 use granular::core::{Spinning, rng};
 use granular::parry2d_f64::{math::Pose, shape::Cuboid};
@@ -22,7 +22,7 @@ const FALL: f64 = 8.0;
 const FLOOR: f64 = 1.0;
 
 /// The contact-dynamics engine of both silo scenes.
-pub type Silo = ContactDynamics<DVec2, Spinning, Frictional>;
+pub type Silo = ContactDynamics<DVec2, Spinning, NewtonCoulomb>;
 
 /// Disks on a loose jittered lattice `columns` wide from `bottom` up, `n` of them.
 pub fn lattice(n: usize, width: f64, bottom: f64, seed: u64) -> Vec<ParticleInit<DVec2>> {
@@ -87,8 +87,8 @@ pub fn silo(o: &Options, orifice: f64, n: usize) -> Result<Silo, Box<dyn std::er
         .wall(block(w - 0.5 * ledge))
         .particles(lattice(n, w, 1.0, o.seed))
         .build()?;
-    let law = Frictional::constant(0.0, o.mu)?;
-    Ok(ContactDynamics::new(scene, law, settings(o))?)
+    let law = NewtonCoulomb::constant(0.0, o.mu)?;
+    Ok(ContactDynamics::builder(scene, law, settings(o)).build()?)
 }
 
 /// Top of the periodic domain: the lattice of `n` disks from 1 d above the floor, and 2 d.

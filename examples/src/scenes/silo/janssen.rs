@@ -1,6 +1,6 @@
 //! The closed silo at rest: the floor's load against the fill height.
 
-use granular::contact::{ContactDynamics, Frictional};
+use granular::contact::{ContactDynamics, NewtonCoulomb};
 use granular::core::Spinning;
 use granular::prelude::*;
 use granular::scene::observables;
@@ -60,8 +60,8 @@ fn closed(o: &Options, n: usize) -> Result<Silo, Box<dyn std::error::Error>> {
         .wall(SceneWall::new(Plane::new(DVec2::new(w, 0.0), -DVec2::X)?))
         .particles(lattice(n, w, 0.0, o.seed))
         .build()?;
-    let law = Frictional::constant(0.0, o.mu)?;
-    Ok(ContactDynamics::new(scene, law, settings(o))?)
+    let law = NewtonCoulomb::constant(0.0, o.mu)?;
+    Ok(ContactDynamics::builder(scene, law, settings(o)).build()?)
 }
 
 /// Disks for a lattice column that settles to about `height` d (packing ≈ 1.05 disks per
