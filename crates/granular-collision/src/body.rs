@@ -31,6 +31,11 @@ use crate::error::CollisionError;
 /// # Ok::<(), granular_collision::CollisionError>(())
 /// ```
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Body<V: Vector, S: Spin> {
     /// 1/m; 0 for a wall or any body of infinite mass.
     pub inv_mass: f64,

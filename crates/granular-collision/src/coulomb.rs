@@ -38,6 +38,7 @@ use crate::outcome::{Outcome, Regime};
 /// # Ok::<(), granular_collision::CollisionError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Coulomb<R = Restitution> {
     normal: R,
     mu: Friction,

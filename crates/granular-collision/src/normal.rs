@@ -66,6 +66,7 @@ impl NormalRestitution for Restitution {
 /// # Ok::<(), granular_collision::CollisionError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Threshold<R> {
     inner: R,
     v_min: f64,

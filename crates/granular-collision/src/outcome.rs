@@ -6,6 +6,7 @@ use crate::body::Body;
 
 /// Which branch of a law set the tangential impulse.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Regime {
     /// The pair was not approaching (g·n ≥ 0): no impulse.
     Separating,
@@ -22,6 +23,11 @@ pub enum Regime {
 ///
 /// The impulse `impulse` acts on body i at its contact point, −`impulse` on body j.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Outcome<V: Vector, S: Spin> {
     /// Impulse J on body i (−J on body j).
     pub impulse: V,

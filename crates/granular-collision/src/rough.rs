@@ -32,6 +32,7 @@ use crate::outcome::Outcome;
 /// # Ok::<(), granular_collision::CollisionError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RoughSpheres<R = Restitution> {
     normal: R,
     beta: TangentialRestitution,

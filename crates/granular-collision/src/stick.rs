@@ -31,6 +31,7 @@ use crate::outcome::Outcome;
 /// # Ok::<(), granular_collision::CollisionError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stick<R = Restitution> {
     normal: R,
 }

@@ -61,6 +61,7 @@ pub const X_ACCURATE: f64 = 0.1;
 /// # Ok::<(), granular_collision::CollisionError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ViscoelasticRestitution {
     /// β = (3/2) A ρ^{2/5}, in (time/length)^{1/5}.
     beta: f64,

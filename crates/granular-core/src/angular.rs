@@ -24,6 +24,7 @@ pub trait Angular:
     + Mul<f64, Output = Self>
     + AddAssign
     + SubAssign
+    + crate::Serial
     + private::Sealed
 {
     /// The zero angular quantity.

@@ -31,6 +31,11 @@ pub const MAX_CELLS: usize = 1 << 28;
 /// assert_eq!(near, vec![0, 1]);
 /// ```
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct CellGrid<V: Vector> {
     lo: V,
     extent: V,

@@ -18,6 +18,7 @@ pub trait Lattice:
     + 'static
     + Add<Output = Self>
     + Sub<Output = Self>
+    + crate::Serial
     + private::Sealed
 {
     /// Number of dimensions.

@@ -10,7 +10,9 @@
 //!   constructors return a [`ParameterError`] naming the bad value;
 //! - seeded random streams ([`rng::stream`]) and the normal distribution;
 //! - a uniform [`CellGrid`] for neighbour search, with periodic wrap;
-//! - [`PointSet`], what the fractal estimators measure.
+//! - [`PointSet`], what the fractal estimators measure;
+//! - with the `serde` feature, every value type serialises and [`checkpoint`] frames an
+//!   engine's state as a file that restores it bit for bit.
 //!
 //! ```
 //! use granular_core::{rng, CellGrid, Restitution, Vector};
@@ -29,11 +31,14 @@
 
 pub mod angular;
 pub mod cell_grid;
+#[cfg(feature = "serde")]
+pub mod checkpoint;
 pub mod error;
 pub mod lattice;
 pub mod params;
 pub mod point_set;
 pub mod rng;
+pub mod serial;
 pub mod spin;
 pub mod testing;
 pub mod vector;
@@ -49,5 +54,6 @@ pub use params::{
 pub use point_set::{PointCloud, PointSet};
 pub use rand;
 pub use rng::Xoshiro256PlusPlus;
+pub use serial::Serial;
 pub use spin::{Spin, Spinless, Spinning};
 pub use vector::Vector;

@@ -64,6 +64,11 @@ macro_rules! scalar_param {
     ($(#[$doc:meta])* $name:ident, $label:literal, |$v:ident| $check:expr) => {
         $(#[$doc])*
         #[derive(Debug, Clone, Copy, PartialEq, PartialOrd)]
+        #[cfg_attr(
+            feature = "serde",
+            derive(serde::Serialize, serde::Deserialize),
+            serde(try_from = "f64", into = "f64")
+        )]
         pub struct $name(f64);
 
         impl $name {
@@ -200,8 +205,19 @@ impl InertiaFactor {
 pub const UNIT_TOLERANCE: f64 = 1e-9;
 
 /// A unit vector, e.g. a contact normal.
+///
+/// Deserialising validates the vector as [`UnitVector::new`] does.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize), serde(transparent))]
 pub struct UnitVector<V>(V);
+
+#[cfg(feature = "serde")]
+impl<'de, V: Vector> serde::Deserialize<'de> for UnitVector<V> {
+    fn deserialize<D: serde::Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+        let v = V::deserialize(deserializer)?;
+        Self::new("unit vector", v).map_err(serde::de::Error::custom)
+    }
+}
 
 impl<V: Vector> UnitVector<V> {
     /// Accepts `v` if it is finite and its length is 1 within [`UNIT_TOLERANCE`]; it is then

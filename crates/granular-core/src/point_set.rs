@@ -32,6 +32,7 @@ pub trait PointSet<V: Vector> {
 /// assert_eq!(set.radii(), Some(&[0.5, 0.5][..]));
 /// ```
 #[derive(Debug, Clone, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PointCloud<V> {
     positions: Vec<V>,
     radii: Option<Vec<f64>>,

@@ -30,6 +30,7 @@ pub fn stream(seed: u64, index: u64) -> Xoshiro256PlusPlus {
 
 /// An iterator over the independent streams `0, 1, 2, …` of one seed.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Streams {
     next: Xoshiro256PlusPlus,
 }

@@ -13,9 +13,16 @@ pub trait Spin: Copy + Debug + Default + Send + Sync + 'static + private::Sealed
     /// Whether bodies rotate.
     const ROTATES: bool;
     /// Stored angular velocity: `()` without spin, `V::Angular` with it.
-    type Omega<V: Vector>: Copy + Debug + Default + PartialEq + Send + Sync + 'static;
+    type Omega<V: Vector>: Copy
+        + Debug
+        + Default
+        + PartialEq
+        + Send
+        + Sync
+        + 'static
+        + crate::Serial;
     /// Stored inverse moment of inertia: `()` without spin, `f64` with it.
-    type InvInertia: Copy + Debug + Default + PartialEq + Send + Sync + 'static;
+    type InvInertia: Copy + Debug + Default + PartialEq + Send + Sync + 'static + crate::Serial;
 
     /// The angular velocity (zero without spin).
     #[must_use]
@@ -33,10 +40,12 @@ pub trait Spin: Copy + Debug + Default + Send + Sync + 'static + private::Sealed
 
 /// Bodies without angular state: translation only.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Spinless;
 
 /// Bodies with angular velocity and (isotropic) moment of inertia.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Spinning;
 
 impl Spin for Spinless {

@@ -44,6 +44,7 @@ pub trait Vector:
     + AddAssign
     + SubAssign
     + MulAssign<f64>
+    + crate::Serial
     + private::Sealed
 {
     /// Number of spatial dimensions.

@@ -31,6 +31,7 @@ const ROOM: usize = SLOTS + 3 * INLINE + 1;
 /// and the count after them, where the next cell's copy overwrites it.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(16))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Cell {
     items: [u32; INLINE],
     len: u32,
@@ -50,6 +51,7 @@ impl Cell {
 /// the cells in a row (3, or 1 for a layer across x), so a gather walks a row of adjacent
 /// cells with one bounds check.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Rows {
     starts: Vec<isize>,
     width: usize,
@@ -64,6 +66,7 @@ struct Rows {
 /// event reads anyway) and hands them to the list's methods.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C, align(16))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Place {
     pub cell: [i32; 3],
     pub label: u32,
@@ -72,6 +75,11 @@ pub(crate) struct Place {
 /// A uniform grid over `[lo, lo + n·side)`; on non-periodic axes the first and last cells
 /// extend to ∓∞, so a particle outside the region still has a cell.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub(crate) struct CellList<V: Vector> {
     pub lo: V,
     pub side: V,

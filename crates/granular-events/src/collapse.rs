@@ -36,6 +36,7 @@ use crate::error::CollapseReason;
 
 /// Thresholds of the collapse detector.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CollapseDetector {
     streak: u32,
     factor: f64,
@@ -207,6 +208,7 @@ impl CollapseDetector {
 /// four straddled two lines).
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Track {
     last: f64,
     dt1: f64,
@@ -261,6 +263,7 @@ impl Track {
 /// `PerfectSlip<ViscoelasticRestitution>`); docs/theory.md says what each changes.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
 #[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum CollapsePolicy {
     /// Stop with [`EventsError::InelasticCollapse`](crate::EventsError::InelasticCollapse):
     /// no silent wrong answer.

@@ -110,6 +110,7 @@ pub enum EventsError {
 /// The criterion of the collapse detector that fired.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum CollapseReason {
     /// A particle's inter-collision times shrank geometrically for the configured streak.
     Shrinking,

@@ -5,6 +5,7 @@ use granular_scene::stress::Tensor;
 /// Counts and sums over one call of `advance_to` (or, from
 /// [`EventDriven::totals`](crate::EventDriven::totals), since the engine started).
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stats {
     /// Simulated start time.
     pub start: f64,

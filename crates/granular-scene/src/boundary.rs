@@ -6,6 +6,7 @@ use granular_core::{CellGrid, ParameterError, Vector};
 /// `gradient_axis`) slide along `flow_axis` at ± `shear_rate` × L_gradient, which drives
 /// uniform simple shear u_flow = γ̇ (x_gradient − centre) without walls.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LeesEdwards {
     /// Shear rate γ̇.
     pub shear_rate: f64,
@@ -20,6 +21,11 @@ pub struct LeesEdwards {
 /// Periodic axes and Lees–Edwards shear need the domain `[lo, hi)`; without them a scene may
 /// have no domain at all, and engines size their grids from the particles and walls.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Boundaries<V: Vector> {
     /// The box `[lo, hi)`, if any.
     pub domain: Option<(V, V)>,

@@ -9,6 +9,7 @@ use crate::particles::{ParticleInit, Particles, ball_volume};
 
 /// A lattice for [`lattice_packing`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum LatticeKind {
     /// Square (2D) or simple cubic (3D): packing π/4 ≈ 0.785 or π/6 ≈ 0.524 at contact.
     Cubic,

@@ -40,6 +40,7 @@
 //!
 //! [`Spinning`]: granular_core::Spinning
 
+pub mod bits;
 pub mod boundary;
 pub mod engine;
 pub mod error;

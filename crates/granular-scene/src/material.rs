@@ -4,6 +4,7 @@ use granular_core::{Friction, ParameterError, PoissonRatio, Positive, Restitutio
 
 /// A particle or wall material, all values validated.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Material {
     density: Positive,
     young: Positive,
@@ -133,6 +134,7 @@ impl Material {
 /// value, and a frictionless (or perfectly plastic) partner makes the pair frictionless (or
 /// plastic). Users who measured pair values should set them directly in the engine's law.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PairMaterial {
     /// E*.
     pub effective_young: f64,

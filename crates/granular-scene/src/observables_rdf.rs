@@ -31,6 +31,7 @@ use crate::particles::Particles;
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RadialDistribution {
     r_max: f64,
     width: f64,

@@ -27,6 +27,7 @@ use crate::particles::MaterialId;
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PairTable<L> {
     n: usize,
     laws: Vec<L>,

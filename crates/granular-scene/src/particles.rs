@@ -9,6 +9,7 @@ pub type MaterialId = u16;
 
 /// How a particle's mass is given.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Mass {
     /// From the radius and the material density: ρπa² per unit thickness for a disk (2D),
     /// ρ(4/3)πa³ for a sphere (3D).
@@ -21,6 +22,11 @@ pub enum Mass {
 
 /// Everything needed to add one particle.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct ParticleInit<V: Vector> {
     /// Centre.
     pub position: V,
@@ -109,6 +115,11 @@ pub fn ball_volume<V: Vector>(radius: f64) -> f64 {
 /// Columns are reached through slices, so engines can sweep them at full speed, but the
 /// number of particles only changes through [`Particles::push`].
 #[derive(Debug, Clone, Default, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Particles<V: Vector, S: Spin = Spinless> {
     position: Vec<V>,
     velocity: Vec<V>,

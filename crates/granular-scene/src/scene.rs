@@ -10,6 +10,11 @@ use crate::wall::{ParryVector, SceneWall, Wall};
 
 /// Everything a granular engine simulates. Built by a [`SceneBuilder`], which validates it.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Scene<V: ParryVector, S: Spin = Spinless> {
     particles: Particles<V, S>,
     materials: Vec<Material>,

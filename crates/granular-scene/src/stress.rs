@@ -17,6 +17,7 @@ use crate::particles::Particles;
 
 /// A D×D tensor, held as 3×3 (in 2D the upper-left 2×2 block; the rest stays zero).
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Tensor(pub [[f64; 3]; 3]);
 
 impl Tensor {
@@ -58,6 +59,7 @@ impl Tensor {
 
 /// An axis-aligned box region [lo, hi] (volume: area in 2D).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Region<V> {
     lo: V,
     hi: V,
@@ -95,6 +97,7 @@ impl<V: Vector> Region<V> {
 
 /// One contact as the stress sees it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ContactTerm<V> {
     /// Where the contact lies (it counts in the region that holds this point).
     pub point: V,
@@ -106,6 +109,7 @@ pub struct ContactTerm<V> {
 
 /// The two parts of the stress in a region.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stress {
     /// (1/V) Σ b ⊗ f over the contacts whose point lies in the region.
     pub contact: Tensor,

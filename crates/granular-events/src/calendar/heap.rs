@@ -12,6 +12,7 @@ use super::EventCalendar;
 /// sift, so it is slower than [`TournamentTree`](super::TournamentTree) (measured in
 /// docs/performance.md).
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LazyHeap {
     heap: BinaryHeap<Entry>,
     times: Vec<f64>,
@@ -19,6 +20,7 @@ pub struct LazyHeap {
 }
 
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Entry {
     time: f64,
     particle: u32,

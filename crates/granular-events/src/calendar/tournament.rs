@@ -5,6 +5,7 @@ use super::EventCalendar;
 /// Eight sibling times, one cache line.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Block([f64; 8]);
 
 /// An unused slot: later than any event, so it never wins a minimum.
@@ -32,6 +33,7 @@ const EMPTY: Block = Block([f64::INFINITY; 8]);
 /// Times must not be NaN (checked in debug builds); the engine sets none. At most 2³²
 /// particles.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TournamentTree {
     particles: usize,
     /// All levels, leaves first: particle p is slot p % 8 of block p / 8; slot m % 8 of

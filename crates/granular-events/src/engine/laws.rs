@@ -13,6 +13,7 @@ use crate::error::EventsError;
 
 /// The laws an engine applies.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Laws<L> {
     /// The particle law when one serves every pair, else the table's (0, 0) entry.
     pair: L,

@@ -23,6 +23,8 @@
 //! is an event, so neighbours are always in adjacent cells and an event costs O(1)
 //! predictions; periodic boundaries wrap at the cell step.
 
+#[cfg(feature = "serde")]
+mod checkpoint;
 mod laws;
 mod predict;
 mod process;
@@ -63,6 +65,7 @@ pub const DEFAULT_RENUMBER_EVERY: f64 = 10.0;
 
 /// What a particle's next event is.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 enum Kind {
     None,
     Pair,
@@ -71,6 +74,7 @@ enum Kind {
 }
 
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Slot {
     time: f64,
     /// Partner particle or wall index.
@@ -84,6 +88,7 @@ struct Slot {
 /// [`Slot`]: a crossing leaves the trajectory and so the other predictions valid, and only
 /// the newly adjacent layer of cells needs a scan.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Crossing {
     time: f64,
     axis: u8,
@@ -97,6 +102,7 @@ struct Crossing {
 /// predictions is in the [`State`], which a neighbour scan reads anyway.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Agenda {
     time: f64,
     cross_time: f64,
@@ -214,6 +220,7 @@ impl Slot {
 /// that bound), so when the first turns out stale the second is the next event to wait
 /// for, without a new scan.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Best {
     first: Slot,
     second: Slot,
@@ -262,6 +269,7 @@ impl Best {
 
 /// An event the engine processed (see [`EventDriven::step`]).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Event {
     /// When.
     pub time: f64,
@@ -273,6 +281,7 @@ pub struct Event {
 /// numbering), whatever order the engine keeps them in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 #[non_exhaustive]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum EventKind {
     /// Particles `i` and `j` collided.
     Collision {
@@ -858,6 +867,14 @@ fn check_start<V: ParryVector, S: Spin>(
 /// See the [module documentation](self) for the algorithm and
 /// [`EventDriven::builder`] for construction.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound(
+        serialize = "L: serde::Serialize, Q: serde::Serialize",
+        deserialize = "L: serde::Deserialize<'de>, Q: serde::Deserialize<'de>"
+    ))
+)]
 pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     scene: Scene<V, S>,
     /// The law of each particle–particle and particle–wall collision.
@@ -892,6 +909,7 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     /// touching with no resolved normal speed (e = 0, a graze): other runs read nothing.
     parted: Vec<(u32, u32)>,
     /// The error that stopped a run: every later call is refused with it.
+    #[cfg_attr(feature = "serde", serde(skip))]
     halted: Option<EventsError>,
     /// Under gravity, g·Σ m v over the movable particles (the rate of change of E_kin
     /// between events) and Σ m g·a (its rate of change), for the exact ∫E_kin dt.
@@ -928,6 +946,7 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     /// Floor normal of each resting particle (zero: flying); empty until one rests.
     resting: Vec<V>,
     /// Scratch: the members of the cells a prediction scans.
+    #[cfg_attr(feature = "serde", serde(skip, default = "Near::new"))]
     near: Near,
     kinetic: f64,
     stalled: u64,

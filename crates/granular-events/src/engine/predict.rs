@@ -11,6 +11,7 @@ use granular_scene::wall::first_downward_root;
 /// then.
 #[derive(Debug, Clone, Copy)]
 #[repr(C, align(64))]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct State<V> {
     pub pos: V,
     pub vel: V,
@@ -62,6 +63,7 @@ impl<V: Vector> State<V> {
 /// Periodic minimum image along the periodic axes: positions stay within their cells, so
 /// one shift by a box length suffices.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Images<V> {
     /// Whether any axis is periodic.
     pub any: bool,
@@ -127,6 +129,7 @@ pub(crate) fn pair_time<V: Vector>(dr: V, dv: V, sigma: f64) -> f64 {
 /// neighbour scan can compute it for every neighbour without a branch and take the square
 /// root only for the pairs that touch.
 #[derive(Debug, Clone, Copy, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Quadratic {
     pub b: f64,
     pub c: f64,

@@ -28,6 +28,7 @@ use crate::calendar::EventCalendar;
 
 /// The sliding boundary of an engine.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Shear {
     pub rate: f64,
     pub flow: usize,

@@ -5,6 +5,8 @@ mod bad_input;
 mod bouncing_ball_collapse;
 mod box_faces_and_resting;
 mod calendars_and_gravity_gas;
+#[cfg(feature = "serde")]
+mod checkpoint_restart;
 mod common;
 mod contacts_without_approach;
 mod differential;

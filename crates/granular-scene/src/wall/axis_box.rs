@@ -9,6 +9,11 @@ use super::{Wall, WallContact};
 
 /// The container `[lo, hi]`: particles live inside; each face is an inward-facing plane.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct AxisBox<V: Vector> {
     lo: V,
     hi: V,

@@ -5,6 +5,11 @@ use granular_core::Vector;
 /// A particle in free flight: at time `t0` at `position` with `velocity`, accelerated by
 /// uniform `gravity` (zero for none).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Flight<V: Vector> {
     /// Start time.
     pub t0: f64,
@@ -37,6 +42,7 @@ impl<V: Vector> Flight<V> {
 
 /// Answer of a time-of-impact query.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Impact {
     /// First contact (gap reaching zero while approaching) at this time.
     At(f64),

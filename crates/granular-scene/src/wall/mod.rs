@@ -24,6 +24,11 @@ use crate::particles::MaterialId;
 
 /// A particle's contact with a wall.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct WallContact<V: Vector> {
     /// Surface gap: distance from the sphere's surface to the wall, negative when they
     /// overlap.
@@ -55,6 +60,11 @@ pub trait Wall<V: Vector> {
 /// Any wall a scene can hold, with its material. Matching on the kind lets engines use the
 /// analytic form of planes and boxes where it pays.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub enum WallKind<V: ParryVector> {
     /// A half-space.
     Plane(Plane<V>),
@@ -66,6 +76,11 @@ pub enum WallKind<V: ParryVector> {
 
 /// A wall of a scene: its geometry and its material.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct SceneWall<V: ParryVector> {
     /// Geometry and motion.
     pub kind: WallKind<V>,

@@ -4,6 +4,11 @@ use granular_core::{ParameterError, Vector};
 
 /// How a wall moves. The wall's offset from its rest pose at time t is `offset(t)`.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub enum Motion<V: Vector> {
     /// At rest.
     Fixed,

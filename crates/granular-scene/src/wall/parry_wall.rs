@@ -14,7 +14,7 @@ pub trait ParryVector: Vector + private::Sealed {
     /// The shape trait object of this dimension (`dyn parry?d_f64::shape::Shape`).
     type Shape: ?Sized + Send + Sync + 'static;
     /// The pose (rotation and translation) of this dimension.
-    type Pose: Copy + core::fmt::Debug + Send + Sync + 'static;
+    type Pose: Copy + core::fmt::Debug + Send + Sync + 'static + granular_core::Serial;
 
     /// Closest point of the shape's boundary to `point`, whether `point` is inside the
     /// shape, and a fallback outward normal used when `point` lies exactly on the surface.
@@ -33,6 +33,25 @@ pub trait ParryVector: Vector + private::Sealed {
 
     /// The pose moved by `offset`.
     fn translated(pose: &Self::Pose, offset: Self) -> Self::Pose;
+
+    /// Writes the shape as parry's typed shape (an error for a user's own shape).
+    ///
+    /// # Errors
+    /// The serializer's, or parry's for a shape it cannot serialise.
+    #[cfg(feature = "serde")]
+    fn serialize_shape<S: serde::Serializer>(
+        shape: &Self::Shape,
+        serializer: S,
+    ) -> Result<S::Ok, S::Error>;
+
+    /// Reads a shape written by [`ParryVector::serialize_shape`].
+    ///
+    /// # Errors
+    /// The deserializer's.
+    #[cfg(feature = "serde")]
+    fn deserialize_shape<'de, D: serde::Deserializer<'de>>(
+        deserializer: D,
+    ) -> Result<Arc<Self::Shape>, D::Error>;
 }
 
 macro_rules! parry_impl {
@@ -88,6 +107,23 @@ macro_rules! parry_impl {
                 let mut p = *pose;
                 p.translation += offset;
                 p
+            }
+
+            #[cfg(feature = "serde")]
+            fn serialize_shape<S: serde::Serializer>(
+                shape: &Self::Shape,
+                serializer: S,
+            ) -> Result<S::Ok, S::Error> {
+                serde::Serialize::serialize(&shape.as_typed_shape(), serializer)
+            }
+
+            #[cfg(feature = "serde")]
+            fn deserialize_shape<'de, D: serde::Deserializer<'de>>(
+                deserializer: D,
+            ) -> Result<Arc<Self::Shape>, D::Error> {
+                let shared: $parry::shape::SharedShape =
+                    serde::Deserialize::deserialize(deserializer)?;
+                Ok(shared.0)
             }
         }
     };
@@ -248,6 +284,60 @@ impl<V: ParryVector> Wall<V> for ParryWall<V> {
 
     fn motion(&self) -> &Motion<V> {
         &self.motion
+    }
+}
+
+/// A parry wall serialises as its typed shape, pose and motion; a user's own shape
+/// (parry's `TypedShape::Custom`) cannot be serialised and is an error.
+#[cfg(feature = "serde")]
+mod serial {
+    use std::sync::Arc;
+
+    use serde::ser::SerializeStruct;
+    use serde::{Deserialize, Deserializer, Serialize, Serializer};
+
+    use super::{Motion, ParryVector, ParryWall};
+
+    struct ShapeOf<'a, V: ParryVector>(&'a V::Shape);
+
+    impl<V: ParryVector> Serialize for ShapeOf<'_, V> {
+        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            V::serialize_shape(self.0, serializer)
+        }
+    }
+
+    impl<V: ParryVector> Serialize for ParryWall<V> {
+        fn serialize<S: Serializer>(&self, serializer: S) -> Result<S::Ok, S::Error> {
+            let mut s = serializer.serialize_struct("ParryWall", 3)?;
+            s.serialize_field("shape", &ShapeOf::<V>(&self.shape))?;
+            s.serialize_field("pose", &self.pose)?;
+            s.serialize_field("motion", &self.motion)?;
+            s.end()
+        }
+    }
+
+    #[derive(Deserialize)]
+    #[serde(rename = "ParryWall", bound = "")]
+    struct Owned<V: ParryVector> {
+        #[serde(deserialize_with = "V::deserialize_shape")]
+        shape: Arc<V::Shape>,
+        pose: V::Pose,
+        motion: Motion<V>,
+    }
+
+    impl<'de, V: ParryVector> Deserialize<'de> for ParryWall<V> {
+        fn deserialize<D: Deserializer<'de>>(deserializer: D) -> Result<Self, D::Error> {
+            let Owned {
+                shape,
+                pose,
+                motion,
+            } = Owned::<V>::deserialize(deserializer)?;
+            Ok(Self {
+                shape,
+                pose,
+                motion,
+            })
+        }
     }
 }
 

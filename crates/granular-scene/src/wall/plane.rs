@@ -21,6 +21,11 @@ use super::{Wall, WallContact};
 /// assert!((t - 2f64.sqrt()).abs() < 1e-12);
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Plane<V: Vector> {
     point: V,
     normal: V,
