@@ -13,6 +13,11 @@ use crate::pairs::{Columns, coinciding_kinematics, kinematics};
 
 /// One particle–particle contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Contact<V: Vector> {
     /// The first body (the scene's index).
     pub i: usize,

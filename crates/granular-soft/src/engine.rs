@@ -21,6 +21,8 @@ use crate::servo::{Piston, Servo};
 use crate::wall_load::WallLoad;
 use crate::walls::{Surface, WallLists, surfaces};
 
+#[cfg(feature = "serde")]
+mod checkpoint;
 mod step_check;
 
 /// Default largest overlap, as a fraction of the smaller radius, before a run stops with
@@ -32,6 +34,7 @@ pub const DEFAULT_NEAR_SKIN: f64 = 0.1;
 
 /// What one `advance_to` did.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SoftStats {
     /// Time steps taken.
     pub steps: u64,
@@ -359,6 +362,15 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
 /// Between list rebuilds positions on periodic axes are not wrapped, so the scene may show a
 /// particle up to half the skin outside the box; they are wrapped at every rebuild.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound(
+        serialize = "L: serde::Serialize, L::History: serde::Serialize, I: serde::Serialize",
+        deserialize = "L: serde::Deserialize<'de>, L::History: serde::Deserialize<'de>, \
+                       I: serde::Deserialize<'de>"
+    ))
+)]
 pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = VelocityVerlet<V, S>> {
     scene: Scene<V, S>,
     // The particle–particle law when one serves every pair (the particles share a material).
@@ -508,6 +520,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>> SoftEngine<V, S, L, Velocit
 }
 
 /// The laws an engine runs on, resolved at build.
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Laws<L> {
     law: L,
     mixed: Option<PairTable<L>>,

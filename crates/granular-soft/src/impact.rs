@@ -17,6 +17,7 @@ use crate::law::ContactForce;
 
 /// One body of an impact.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Body {
     /// Radius.
     pub radius: f64,
@@ -58,6 +59,7 @@ impl Body {
 /// What an impact did. The contact normal is +z (from the wall or the lower sphere towards
 /// the first body).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ImpactOutcome {
     /// Duration of the contact force.
     pub contact_time: f64,

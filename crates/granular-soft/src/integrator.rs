@@ -135,6 +135,11 @@ pub trait Integrator<V: Vector, S: Spin>: Clone + core::fmt::Debug + Send {
 /// v½ + (2a − a_prev) dt/2, the new acceleration extrapolated from the last two, which keeps
 /// the damping second-order accurate. Angular velocities follow the same scheme.
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct VelocityVerlet<V: Vector, S: Spin> {
     half: Vec<V>,
     half_w: Vec<S::Omega<V>>,
@@ -258,6 +263,7 @@ impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
 /// Symplectic (semi-implicit) Euler: forces at (x_n, v_n), with walls and Lees–Edwards images
 /// at t_n, then v ← v + a dt, x ← x + v dt. First order, but symplectic: for comparison.
 #[derive(Debug, Clone, Copy, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SymplecticEuler;
 
 impl<V: Vector, S: Spin> Integrator<V, S> for SymplecticEuler {
@@ -299,6 +305,11 @@ impl<V: Vector, S: Spin> Integrator<V, S> for SymplecticEuler {
 /// depend on velocity (Allen & Tildesley, App. E). The angular velocity, a first-order
 /// equation, uses c = (251/720, 1, 11/12, 1/3, 1/24).
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Gear5<V: Vector, S: Spin> {
     r2: Vec<V>,
     r3: Vec<V>,

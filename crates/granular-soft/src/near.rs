@@ -28,6 +28,7 @@ const BLOCK: usize = 4096;
 /// so that the force pass streams through them.
 #[derive(Debug, Clone, Copy, Default)]
 #[repr(C)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct NearPair {
     pub(crate) entry: u32,
     pub(crate) i: u32,
@@ -37,6 +38,7 @@ pub(crate) struct NearPair {
 
 /// The entries of a Verlet list within the near skin.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct NearList<V> {
     /// Near skin: an entry is kept when its gap is below it.
     skin: f64,

@@ -38,6 +38,7 @@ pub(crate) const IMAGES: usize = 256;
 /// A Verlet list in compressed rows with per-pair history `H` (zero-sized when the law has
 /// none).
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct VerletList<V, H> {
     skin: f64,
     pub(crate) start: Vec<u32>,
@@ -77,6 +78,7 @@ pub struct VerletList<V, H> {
 
 /// Cell grid geometry of one build.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Grid {
     lo: [f64; 3],
     inv_side: [f64; 3],

@@ -11,6 +11,7 @@ use granular_scene::{Material, MaterialId, PairMaterial, PairTable};
 
 /// Where the law of a particle's contact with one scene wall comes from.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) enum WallSource {
     /// A rigid wall: the particle's material against E → ∞.
     Rigid,
@@ -22,6 +23,7 @@ pub(crate) enum WallSource {
 
 /// The laws of particle–wall contacts.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) enum WallLaws<L> {
     /// One law at every wall contact.
     Single(L),
@@ -61,6 +63,7 @@ impl<L> WallLaws<L> {
 /// The tables a rule gives for a scene's materials: particle pairs, particles against rigid
 /// walls, particles against walls of each material.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct MaterialLaws<L> {
     pub(crate) particles: PairTable<L>,
     pub(crate) rigid: PairTable<L>,

@@ -31,6 +31,7 @@ pub(crate) const BATCH: usize = 4096;
 /// stored history is live (it touched at the previous evaluation too), and the separation
 /// it measured (periodic image applied).
 #[derive(Debug, Clone, Copy, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Touch<V> {
     entry: u32,
     i: u32,

@@ -17,6 +17,7 @@ use crate::walls::Surface;
 /// engine's step. At rest the particles bear F: a pressure F/A on a wall of area A. The
 /// piston is damped only through the contacts' dashpots.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Servo {
     force: f64,
     mass: f64,
@@ -43,6 +44,7 @@ impl Servo {
 
 /// A servo's state in the engine.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Piston<V> {
     servo: Servo,
     /// The scene wall and its surface.

@@ -68,6 +68,7 @@ pub fn shortest_contact_time<V: ParryVector, S: Spin, L: ContactForce<V, S>>(
 
 /// Restitution and contact time of a simulated head-on collision.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CollisionOutcome {
     /// Normal restitution: separation speed over approach speed at the end of the contact.
     pub restitution: f64,

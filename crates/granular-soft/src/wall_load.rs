@@ -5,6 +5,11 @@ use granular_core::Vector;
 
 /// Force and torque the particles exert on one scene wall (a box: on all its faces).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct WallLoad<V: Vector> {
     /// Σ of the contact forces on the wall (the opposite of those on the particles).
     pub force: V,

@@ -6,6 +6,11 @@ use granular_scene::wall::{ParryVector, ParryWall, Plane, SceneWall, Wall, WallC
 
 /// One contact surface.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub(crate) enum Surface<V: ParryVector> {
     Plane(Plane<V>),
     Shape(ParryWall<V>),
@@ -46,6 +51,7 @@ pub(crate) fn surfaces<V: ParryVector>(walls: &[SceneWall<V>]) -> Vec<(Surface<V
 
 /// For each surface, the particles within the skin of it, with per-contact history.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct WallLists<V, H> {
     pub(crate) start: Vec<u32>,
     pub(crate) particle: Vec<u32>,

@@ -33,6 +33,7 @@ use super::{ContactForce, Kinematics, PairProperties, Response, Stiffness};
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ConstantPull<L> {
     law: L,
     work_of_adhesion: f64,

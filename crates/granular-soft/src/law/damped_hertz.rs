@@ -30,6 +30,7 @@ use super::{Hertz, NormalLaw, PairProperties, Stiffness};
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DampedHertz {
     elastic: Hertz,
     restitution: f64,

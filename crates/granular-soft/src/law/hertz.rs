@@ -22,6 +22,7 @@ pub const HERTZ_TIME_FACTOR: f64 = 2.943_275_184_324_705;
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Hertz {
     effective_young: f64,
 }
@@ -109,6 +110,7 @@ impl NormalLaw for Hertz {
 /// [`viscoelastic_restitution_series`] describes; e then falls with impact speed,
 /// 1 − e ∝ v^{1/5}.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct HertzKuwabaraKono {
     elastic: Hertz,
     dissipative_time: f64,

@@ -8,6 +8,7 @@ use super::{NormalLaw, PairProperties, Stiffness};
 
 /// How the linear law ends a contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum LinearVariant {
     /// The force k ξ + γ ξ̇ acts while ξ > 0, even when the dashpot makes it attractive near
     /// the end: the contact lasts t_c = π/(ω₀√(1−ζ²)) and e = exp(−πζ/√(1−ζ²)) exactly.
@@ -33,6 +34,7 @@ pub enum LinearVariant {
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LinearSpringDashpot {
     stiffness: f64,
     damping: f64,

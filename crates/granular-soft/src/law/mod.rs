@@ -55,6 +55,7 @@ pub(crate) fn restitution(e: f64) -> Result<f64, ParameterError> {
 
 /// What a law needs to know about the two bodies in contact.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PairProperties {
     /// Effective mass m* = m₁m₂/(m₁+m₂) (m₁ against a wall).
     pub effective_mass: f64,
@@ -90,6 +91,7 @@ impl PairProperties {
 ///
 /// Rolling resistance of constant torque (type A) has no spring and adds nothing here.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Stiffness {
     /// Normal stiffness k_n = ∂F_n/∂ξ.
     pub normal: f64,
@@ -137,6 +139,11 @@ pub trait NormalLaw: Copy + core::fmt::Debug + Send + Sync + 'static {
 
 /// The kinematics of one contact, as the engine measures it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Kinematics<V: Vector> {
     /// Unit normal, from the second body towards the first.
     pub normal: V,
@@ -156,6 +163,11 @@ pub struct Kinematics<V: Vector> {
 
 /// The force of a contact on its first body (the second receives the opposite).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Response<V: Vector> {
     /// Normal force, positive when repulsive (along [`Kinematics::normal`]).
     pub normal: f64,

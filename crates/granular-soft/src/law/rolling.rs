@@ -35,6 +35,7 @@ use super::{ContactForce, Kinematics, PairProperties, Response, Stiffness};
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct RollingResistance<L> {
     law: L,
     coefficient: f64,

@@ -6,6 +6,7 @@ use super::{ContactForce, Kinematics, NormalLaw, PairProperties, Response, Stiff
 
 /// Stiffness of the tangential spring.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum TangentialStiffness {
     /// A constant k_t (with a linear normal law, k_t/k_n = 2/7 makes the tangential and
     /// normal periods of a sphere equal; Mindlin gives 2(1−ν)/(2−ν)).
@@ -28,6 +29,7 @@ pub enum TangentialStiffness {
 /// sticking resumes once the trial force falls below μ_d f_n (the lecture's static and
 /// dynamic friction).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CundallStrack {
     stiffness: TangentialStiffness,
     damping: f64,
@@ -118,6 +120,7 @@ impl CundallStrack {
 
 /// Per-contact state of the tangential spring.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct TangentialHistory<V> {
     /// Elastic tangential force on the first body.
     pub spring: V,
@@ -127,6 +130,7 @@ pub struct TangentialHistory<V> {
 
 /// A normal law with a Cundall–Strack tangential spring. Needs rotating particles.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Frictional<N> {
     /// The normal law.
     pub normal: N,

@@ -3,6 +3,8 @@
 
 mod bad_input;
 mod binary_mixture;
+#[cfg(feature = "serde")]
+mod checkpoint_restart;
 mod chung_ooi;
 mod cohesion_pull_off;
 mod collision_invariants;
