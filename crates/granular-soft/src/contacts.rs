@@ -18,7 +18,7 @@ use crate::pairs::{Columns, coinciding_kinematics, kinematics};
     derive(serde::Serialize, serde::Deserialize),
     serde(bound = "")
 )]
-pub struct Contact<V: Vector> {
+pub struct PairContact<V: Vector> {
     /// The first body (the scene's index).
     pub i: usize,
     /// The second body (the scene's index).
@@ -48,7 +48,7 @@ pub(crate) fn contacts<'l, V, S, L>(
     law: impl Fn(usize, usize) -> &'l L,
     sheared: bool,
     user: impl Fn(usize) -> usize,
-) -> Vec<Contact<V>>
+) -> Vec<PairContact<V>>
 where
     V: Vector,
     S: Spin,
@@ -96,7 +96,7 @@ where
             let kin = coinciding_kinematics(reach, pair);
             (V::unit(0), reach, law.force(&kin, &mut history, 0.0))
         };
-        found.push(Contact {
+        found.push(PairContact {
             i: user(i),
             j: user(j),
             branch,
