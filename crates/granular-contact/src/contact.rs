@@ -12,6 +12,7 @@ use crate::local::Delassus;
 
 /// What particle i touches.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Partner {
     /// Another particle, of higher index.
     Particle(usize),
@@ -29,6 +30,11 @@ pub enum Partner {
 /// The normal points from the partner to particle i (for a wall: from the wall into the
 /// particle); the impulse acts on i, its opposite on the partner.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Contact<V: Vector> {
     pub(crate) key: u64,
     pub(crate) i: usize,

@@ -19,6 +19,7 @@ use crate::contact::{Contact, Partner};
 
 /// One row of the projection: a contact at the end of the step.
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 struct Row<V> {
     i: usize,
     j: Option<usize>,
@@ -30,6 +31,7 @@ struct Row<V> {
 
 /// Reusable buffers of the projection.
 #[derive(Debug, Clone)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct PositionProjection<V> {
     rows: Vec<Row<V>>,
     shift: Vec<V>,

@@ -16,6 +16,9 @@ use crate::settings::Solver;
 use crate::shift::{Materials, Shift, prepare};
 use crate::solver::{Bodies, Outcome, Stopping, Sweeper, classify, solve, warm_start};
 
+#[cfg(feature = "serde")]
+mod checkpoint;
+
 /// Non-smooth contact dynamics of a scene of rigid disks (2D) or spheres (3D).
 ///
 /// Each step of length h (Moreau–Jean, docs/theory.md):
@@ -33,6 +36,14 @@ use crate::solver::{Bodies, Outcome, Stopping, Sweeper, classify, solve, warm_st
 /// `L` is the law: [`Frictionless`](crate::Frictionless) on any scene, or
 /// [`NewtonCoulomb`](crate::NewtonCoulomb), which needs a [`Spinning`](granular_core::Spinning) one.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound(
+        serialize = "L: serde::Serialize",
+        deserialize = "L: serde::Deserialize<'de>"
+    ))
+)]
 pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     scene: Scene<V, S>,
     law: L,
@@ -62,6 +73,11 @@ pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
 /// What a step computes before it is accepted: the candidate contacts and the particles'
 /// new velocities, spins and positions.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 struct Trial<V: Vector, S: Spin> {
     contacts: Vec<Contact<V>>,
     velocity: Vec<V>,
@@ -458,7 +474,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> Engine<V, S> for ContactDynamics
                 Ok(r) => report.add(r),
                 Err(e) => {
                     if let Some(saved) = saved {
-                        self.restore(saved);
+                        self.roll_back(saved);
                     }
                     return Err(e);
                 }
@@ -486,7 +502,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         }
     }
 
-    fn restore(&mut self, saved: Saved<V, S>) {
+    fn roll_back(&mut self, saved: Saved<V, S>) {
         let particles = self.scene.particles_mut();
         particles.positions_mut().copy_from_slice(&saved.positions);
         let (velocity, omega) = particles.velocities_and_omegas_mut();

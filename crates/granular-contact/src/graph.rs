@@ -23,6 +23,7 @@ use granular_core::{Friction, Vector};
 /// no tangent basis is needed because the laws of disks and spheres are isotropic in the
 /// tangent plane.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Local<V> {
     /// Component along the contact normal (positive: separating velocity, repulsive impulse).
     pub normal: f64,
@@ -135,6 +136,7 @@ impl<V: Vector> Mul<f64> for Local<V> {
 /// assert_eq!(SignoriniGraph.project(-3.0), 0.0);
 /// ```
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SignoriniGraph;
 
 impl SignoriniGraph {
@@ -176,6 +178,7 @@ impl SignoriniGraph {
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CoulombGraph {
     mu: f64,
 }
@@ -223,6 +226,7 @@ impl CoulombGraph {
 
 /// What a contact does in a step.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ContactState {
     /// No impulse: the bodies separate or stay apart.
     Open,
@@ -249,6 +253,7 @@ pub enum ContactState {
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct CoulombCone {
     /// The friction disk of each normal impulse: the cone's sections.
     sections: CoulombGraph,

@@ -18,6 +18,7 @@ use crate::solver::{Bodies, local, shifted};
 
 /// Reusable buffers of the Jacobi solver.
 #[derive(Debug, Clone, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub(crate) struct Jacobi<V> {
     damping: Vec<f64>,
     next: Vec<Local<V>>,

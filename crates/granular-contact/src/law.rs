@@ -12,6 +12,7 @@ use crate::graph::CoulombCone;
 
 /// The materials of the two sides of a contact.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MaterialPair {
     /// The particle's material.
     pub particle: MaterialId,
@@ -67,6 +68,7 @@ pub trait ContactLaw<S: Spin>: Clone + Debug + Send + Sync + 'static {
 /// A constant tensile threshold: contacts closer than `distance` hold together with any
 /// tension up to `force` (as LMGC90's IQS_MAC law), and open once more is needed.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Cohesion {
     /// Largest tensile force (≥ 0).
     pub force: f64,
@@ -93,6 +95,7 @@ impl Cohesion {
 /// # Ok::<(), granular_contact::ContactError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Cohesive<L> {
     law: L,
     cohesion: Cohesion,
@@ -141,6 +144,7 @@ impl<S: Spin, L: ContactLaw<S>> ContactLaw<S> for Cohesive<L> {
 /// assert!(Frictionless::constant(1.5).is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Frictionless<R = Restitution> {
     restitution: R,
 }
@@ -197,6 +201,7 @@ impl<S: Spin, R: NormalRestitution> ContactLaw<S> for Frictionless<R> {
 /// let engine = ContactDynamics::builder(scene, law, Settings::new(1e-3)).build();
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NewtonCoulomb<R = Restitution> {
     restitution: R,
     friction: Friction,
@@ -253,6 +258,7 @@ impl<R: NormalRestitution> ContactLaw<Spinning> for NewtonCoulomb<R> {
 /// # Ok::<(), Box<dyn std::error::Error>>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PairwiseNewtonCoulomb {
     particles: PairTable<(f64, CoulombCone)>,
     walls: PairTable<(f64, CoulombCone)>,
@@ -371,6 +377,7 @@ impl ContactLaw<Spinning> for PairwiseNewtonCoulomb {
 /// # Ok::<(), granular_contact::ContactError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Rolling<L> {
     law: L,
     mu_r: f64,

@@ -23,6 +23,7 @@ use crate::graph::{CoulombCone, Local};
 /// assert_eq!((w.normal(), w.tangent()), (1.0, 3.0));
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Delassus {
     normal: f64,
     tangent: f64,

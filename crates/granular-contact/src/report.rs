@@ -2,6 +2,7 @@
 
 /// The solver's account of one time step.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct StepReport {
     /// Gauss–Seidel sweeps done.
     pub iterations: usize,
@@ -36,6 +37,7 @@ pub struct StepReport {
 
 /// What one [`advance_to`](granular_scene::Engine::advance_to) did.
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct AdvanceReport {
     /// Steps taken.
     pub steps: usize,
@@ -77,6 +79,7 @@ impl AdvanceReport {
 
 /// What an engine did since it was built.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Totals {
     /// Steps taken.
     pub steps: u64,

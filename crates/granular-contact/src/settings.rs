@@ -16,6 +16,7 @@ use crate::error::ContactError;
 /// assert!(Settings::new(1e-3).theta(0.3).validate().is_err());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Settings {
     pub(crate) step: f64,
     pub(crate) theta: f64,
@@ -36,6 +37,7 @@ pub struct Settings {
 /// contact's local problem exactly ([`solve_local`](crate::solve_local)) and stops on the
 /// same residual.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Solver {
     /// Nonlinear Gauss–Seidel (NSGS): each contact in turn, from the velocities its
     /// predecessors in the sweep left; shuffled and relaxed as the settings say.

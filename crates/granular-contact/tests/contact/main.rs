@@ -4,6 +4,8 @@
 mod bad_input;
 mod bouncing_ball;
 mod box_corner;
+#[cfg(feature = "serde")]
+mod checkpoint_restart;
 mod cohesion;
 mod detection;
 mod failed_steps;
