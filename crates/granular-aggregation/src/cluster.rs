@@ -7,6 +7,7 @@ pub const NO_PARENT: u32 = u32::MAX;
 
 /// Where the aggregate grew.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Geometry {
     /// Around a seed particle at [`Cluster::origin`], walkers arriving from infinity.
     Radial,
@@ -21,6 +22,7 @@ pub enum Geometry {
 /// What the growth cost: walkers, steps and memory. Counts are deterministic for a seed;
 /// `seconds` is wall-clock time and is not.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct GrowthStats {
     /// Walkers launched (a walker that escapes in 3D or is killed is relaunched and counted
     /// again); sites grown, for the dielectric breakdown model.
@@ -49,6 +51,11 @@ pub struct GrowthStats {
 /// relative to [`Cluster::origin`], so its contact geometry does not depend on where the
 /// cluster sits.
 #[derive(Debug, Clone)]
+#[cfg_attr(
+    feature = "serde",
+    derive(serde::Serialize, serde::Deserialize),
+    serde(bound = "")
+)]
 pub struct Cluster<V: Vector> {
     pub(crate) positions: Vec<V>,
     pub(crate) parents: Vec<u32>,

@@ -17,6 +17,7 @@ use crate::space::Space;
 
 /// How walkers start and what happens to one that wanders away from the aggregate.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Launch {
     /// Start on the launch sphere (or plane) just outside the aggregate and return a walker
     /// that crosses it exactly: unbiased, no kill ring.

@@ -23,6 +23,7 @@ use crate::space::Space;
 
 /// The exact lune step of 2D growth (no minimum step).
 #[derive(Debug, Clone, Copy, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Lune;
 
 /// No exact near-contact step exists in 3D: the type has no values.

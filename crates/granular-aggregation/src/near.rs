@@ -120,6 +120,7 @@ pub(crate) fn contact_at<V: Space>(
 
 /// Moves of length ε near the aggregate, cut at the first contact (2D and 3D).
 #[derive(Debug, Clone, Copy)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MinimumStep {
     /// The minimum step ε.
     pub length: f64,

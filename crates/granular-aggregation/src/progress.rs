@@ -4,6 +4,7 @@ use std::time::Instant;
 
 /// A snapshot of a growth in progress, passed to the progress callback.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Progress {
     /// Particles in the aggregate so far.
     pub particles: usize,

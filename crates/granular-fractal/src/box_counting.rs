@@ -20,6 +20,7 @@ use crate::scales::Scales;
 
 /// What occupies a box.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Occupant {
     /// A box is occupied if it holds a point.
     Points,
@@ -30,6 +31,7 @@ pub enum Occupant {
 
 /// How the counts of the shifted grids at one box size are combined.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum OffsetCount {
     /// The smallest count: the best estimate of the covering number N(ℓ) in the
     /// definition of the dimension (the fewest boxes that cover the set). Misalignment only
@@ -60,6 +62,7 @@ pub enum OffsetCount {
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct BoxCounting {
     scales: Scales,
     offsets: usize,

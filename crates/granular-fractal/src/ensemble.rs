@@ -23,6 +23,7 @@ use crate::estimator::Estimator;
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Ensemble {
     dimensions: Vec<f64>,
     mean: f64,

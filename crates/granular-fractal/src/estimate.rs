@@ -9,6 +9,7 @@ use crate::fit::{self, FitRange};
 
 /// The five ways of measuring a dimension.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Method {
     /// Occupied boxes of side ℓ: N(ℓ) ~ ℓ^−D.
     BoxCounting,
@@ -45,6 +46,7 @@ impl fmt::Display for Method {
 /// One measured point: a length scale and the measure at it (box count, mean mass,
 /// correlation, number of particles).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct ScalePoint {
     /// The length scale: box side, ball radius, pair distance or radius of gyration.
     pub scale: f64,
@@ -70,6 +72,7 @@ impl ScalePoint {
 /// points within a factor √[`crate::fit::SLOPE_WINDOW`] (= 2) either side, or with a
 /// log-periodic fit ([`FitRange::log_periodic`]) the secant over the whole period around it.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LocalSlope {
     /// The scale.
     pub scale: f64,
@@ -120,6 +123,7 @@ impl Relation {
 /// `sampling_error` of that sampling. [`Estimate::total_error`], the ± printed, combines all
 /// three. The scatter between independent sets ([`crate::Ensemble`]) is the check on it.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Estimate {
     method: Method,
     dimension: f64,

@@ -16,6 +16,7 @@ use crate::periodic;
 /// assert!(FitRange::auto(0.1).is_ok());
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FitRange {
     kind: Kind,
     /// ln(1/r) of the log-periodic modulation fitted out, if any.
@@ -23,6 +24,7 @@ pub struct FitRange {
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 enum Kind {
     All,
     Between(f64, f64),

@@ -12,6 +12,7 @@ const SPACING_CELLS: f64 = (1u64 << 22) as f64;
 
 /// How the particle size of a set was found.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum ParticleSizeSource {
     /// Twice the mean radius the set carries.
     Radii,
@@ -38,6 +39,7 @@ pub enum ParticleSizeSource {
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SetGeometry<V> {
     lo: V,
     hi: V,

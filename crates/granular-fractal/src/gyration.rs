@@ -27,6 +27,7 @@ use crate::scales::Scales;
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Gyration {
     scales: Scales,
     fit: FitRange,

@@ -28,6 +28,7 @@ use crate::fit::FitRange;
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct MassRadius {
     lower: f64,
     upper: f64,

@@ -45,6 +45,7 @@ pub enum ReadError {
 
 /// Points read from a file, with their radii when the file has them.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PointTable {
     points: Vec<[f64; 3]>,
     radii: Option<Vec<f64>>,

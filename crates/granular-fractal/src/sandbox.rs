@@ -12,6 +12,7 @@ use crate::scales::Scales;
 
 /// How the masses around the centres are averaged at each radius.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum SandboxAverage {
     /// ⟨M(L)⟩, the arithmetic mean: the sandbox of Tél, Fülöp and Vicsek (1989) at q = 2.
     /// With centres drawn uniformly from the points it scales with the correlation
@@ -56,6 +57,7 @@ const CORE_FRAME: [GridFrame; 2] = [GridFrame::MinimalBox, GridFrame::Axes];
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Sandbox {
     scales: Scales,
     centres: usize,

@@ -10,6 +10,7 @@ pub const MAX_PER_PERIOD: usize = 64;
 
 /// One end of the measured scales.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum Cutoff {
     /// A multiple of the particle size (the usual lower cut-off: a few particle sizes).
     ParticleSizes(f64),
@@ -45,6 +46,7 @@ impl Cutoff {
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Scales {
     lower: Cutoff,
     upper: Cutoff,

@@ -60,6 +60,7 @@ pub const MAX_ITERATIONS: usize = 200;
 /// # Ok::<(), granular_aggregation::AggregationError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct DielectricBreakdown {
     sites: usize,
     eta: f64,

@@ -45,6 +45,7 @@ use crate::space::Space;
 /// # Ok::<(), granular_aggregation::AggregationError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct LatticeDla<V> {
     sites: usize,
     seed: u64,

@@ -18,6 +18,7 @@ use engine::{Engine, Settings};
 
 /// How a walker moves once a particle is close.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum StepRule {
     /// The exact first exit from the lune between the nearest capture disc and the safe
     /// circle (2D only): no minimum step and no bias.
@@ -46,6 +47,7 @@ pub enum StepRule {
 /// # Ok::<(), granular_aggregation::AggregationError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct OffLattice<V> {
     particles: usize,
     radius: f64,

@@ -54,6 +54,7 @@ const CELLS_PER_SWITCH: f64 = 8.0;
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Correlation {
     scales: Scales,
     fit: FitRange,
@@ -64,6 +65,7 @@ pub struct Correlation {
 
 /// How the shell counts are corrected for the pairs the set's finite extent cuts off.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum EdgeCorrection {
     /// None: c(r) of the finite set itself. Right for a cluster grown from a seed, whose
     /// density falls off outward so that no box is its window, and for sparse fractals

@@ -19,6 +19,7 @@ use spatial::{Axes, P};
 
 /// Which frame the box-counting grids are laid in.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum GridFrame {
     /// The coordinate axes of the input, the grid starting at the lower corner of the
     /// axis-aligned box holding the set. Right for sets aligned with the axes by

@@ -39,6 +39,7 @@ use crate::scales::geometric;
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct FixedMass {
     lower: f64,
     upper: f64,

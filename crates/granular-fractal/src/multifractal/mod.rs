@@ -53,6 +53,7 @@ pub fn standard_q() -> Vec<f64> {
 /// # Ok::<(), granular_fractal::FractalError>(())
 /// ```
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Measure<V> {
     positions: Vec<V>,
     weights: Vec<f64>,
@@ -122,6 +123,7 @@ impl<V: Vector> PointSet<V> for Measure<V> {
 
 /// Which estimator produced a [`Spectrum`].
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub enum SpectrumMethod {
     /// Box-counting moments, [`BoxMoments`].
     BoxMoments,
@@ -131,6 +133,7 @@ pub enum SpectrumMethod {
 
 /// The spectrum at one order q.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct SpectrumPoint {
     /// The order q.
     pub q: f64,
@@ -159,6 +162,7 @@ impl SpectrumPoint {
 /// D_q, τ(q) and f(α) over a list of orders, with the range of scales (box sides, or
 /// masses for [`FixedMass`]) fitted.
 #[derive(Debug, Clone, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Spectrum {
     method: SpectrumMethod,
     points: Vec<SpectrumPoint>,
