@@ -116,8 +116,8 @@ fn fresh(o: &Options) -> Result<Bed, Box<dyn std::error::Error>> {
     Ok(SoftEngine::builder(scene, law, 0.02 / 30.0).build()?)
 }
 
-/// The times the run stops at: each snapshot, and each checkpoint, in order; `true` marks
-/// a snapshot (with its number).
+/// The times the run stops at: each snapshot, and each checkpoint, in order; `Some(k)` marks
+/// snapshot k.
 fn stops(o: &Options) -> Vec<(f64, Option<usize>)> {
     let count = o.snapshots.max(1);
     let mut stops: Vec<(f64, Option<usize>)> = (1..=count)
@@ -131,7 +131,8 @@ fn stops(o: &Options) -> Vec<(f64, Option<usize>)> {
         }
     }
     stops.sort_by(|a, b| a.0.total_cmp(&b.0).then(b.1.cmp(&a.1)));
-    stops.dedup_by(|later, earlier| later.0 == earlier.0);
+    // A checkpoint at a snapshot's time is the same stop (the snapshot sorts first).
+    stops.dedup_by(|later, earlier| later.0.to_bits() == earlier.0.to_bits());
     stops
 }
 
