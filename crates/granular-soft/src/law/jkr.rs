@@ -10,6 +10,7 @@ use super::{ContactForce, HERTZ_TIME_FACTOR, Kinematics, PairProperties, Respons
 /// Whether a JKR pair is joined by a contact (or its neck): set when the bodies first
 /// touch (ξ ≥ 0), cleared when the neck snaps (ξ < ξ_c).
 #[derive(Debug, Clone, Copy, Default, PartialEq, Eq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct NeckHistory {
     /// The pair is in contact, possibly through a neck at negative overlap.
     pub in_contact: bool,
@@ -46,6 +47,7 @@ pub struct NeckHistory {
 /// # Ok::<(), granular_core::ParameterError>(())
 /// ```
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Jkr {
     effective_young: f64,
     work_of_adhesion: f64,
