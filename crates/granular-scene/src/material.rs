@@ -4,6 +4,7 @@ use granular_core::{Friction, ParameterError, PoissonRatio, Positive, Restitutio
 
 /// A particle or wall material, all values validated.
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct Material {
     density: Positive,
     young: Positive,
@@ -166,6 +167,7 @@ impl Material {
 /// value; MercuryDPM's default species mixing takes the arithmetic mean.) Users who measured
 /// pair values set them per pair (`PairTable::set_pair`, the engines' pair-law overrides).
 #[derive(Debug, Clone, Copy, PartialEq)]
+#[cfg_attr(feature = "serde", derive(serde::Serialize, serde::Deserialize))]
 pub struct PairMaterial {
     /// E*.
     pub effective_young: f64,
