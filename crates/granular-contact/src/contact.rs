@@ -174,7 +174,7 @@ fn wall_gap<V: ParryVector>(
     match &wall.kind {
         WallKind::Plane(p) => p.gap(centre, radius, t),
         WallKind::Box(b) => b.faces()[face].gap(centre, radius, t),
-        WallKind::Shape(_) => wall.contact(centre, radius, t).gap,
+        WallKind::Shape(_) | WallKind::Drum(_) => wall.contact(centre, radius, t).gap,
     }
 }
 
@@ -217,7 +217,7 @@ pub(crate) fn detect<V: ParryVector, S: Spin>(
                         push(face, plane.gap(centre, radius, t), plane.normal());
                     }
                 }
-                WallKind::Shape(_) => {
+                WallKind::Shape(_) | WallKind::Drum(_) => {
                     let c = wall.contact(centre, radius, t);
                     push(0, c.gap, c.normal);
                 }

@@ -79,7 +79,9 @@ impl<V: ParryVector> PositionProjection<V> {
                     let normal = match &w.kind {
                         WallKind::Plane(plane) => plane.normal(),
                         WallKind::Box(b) => b.faces()[face].normal(),
-                        WallKind::Shape(_) => w.contact(pos[c.i], radii[c.i], t).normal,
+                        WallKind::Shape(_) | WallKind::Drum(_) => {
+                            w.contact(pos[c.i], radii[c.i], t).normal
+                        }
                     };
                     (None, normal)
                 }

@@ -91,12 +91,21 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
     /// # Errors
     /// An invalid setting (h ≤ 0, θ outside [½, 1], …), a non-finite particle state, a pair
     /// or wall overlapping by more than the overlap tolerance (naming them), or a scene with
-    /// Lees–Edwards boundaries (not modelled).
+    /// Lees–Edwards boundaries or a turning wall (not modelled).
     pub fn new(scene: Scene<V, S>, law: L, settings: Settings) -> Result<Self, ContactError> {
         settings.validate()?;
         check_solver::<S, L>(&settings)?;
         if scene.boundaries().lees_edwards.is_some() {
             return Err(ContactError::Unsupported("Lees–Edwards boundaries"));
+        }
+        // Each wall's velocity is taken as one vector for all its contacts: a turning drum's
+        // is not.
+        if let Some(wall) = scene
+            .walls()
+            .iter()
+            .position(granular_scene::wall::SceneWall::is_rotating)
+        {
+            return Err(ContactError::RotatingWall { wall });
         }
         let p = scene.particles();
         if p.len() >= MAX_PARTICLES {

@@ -104,6 +104,13 @@ pub enum ContactError {
         /// The search reach of the step.
         reach: f64,
     },
+    /// A wall of the scene turns (a drum with Ω ≠ 0): contact dynamics models only
+    /// translating walls.
+    #[error("wall {wall} turns; contact dynamics models only translating walls")]
+    RotatingWall {
+        /// The scene's index of the wall.
+        wall: usize,
+    },
     /// The scene uses something this engine does not model.
     #[error("not supported by contact dynamics: {0}")]
     Unsupported(&'static str),

@@ -63,6 +63,13 @@ pub enum EventsError {
         /// Materials the table covers.
         materials: usize,
     },
+    /// A wall of the scene turns (a drum with Ω ≠ 0): the event-driven engine models only
+    /// translating walls.
+    #[error("wall {wall} turns; the event-driven engine models only translating walls")]
+    RotatingWall {
+        /// The scene's index of the wall.
+        wall: usize,
+    },
     /// The scene uses something this engine does not simulate.
     #[error("unsupported scene: {0}")]
     Unsupported(String),

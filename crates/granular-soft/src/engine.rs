@@ -745,7 +745,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 if c.gap > 0.0 || mi <= 0.0 {
                     continue;
                 }
-                let kin = wall_kinematics::<V, S, L>(&c, self.v[i], self.w[i], ri, mi);
+                let kin = wall_kinematics::<V, S, L>(&c, surface, self.v[i], self.w[i], ri, mi);
                 let law = self.wall_laws.get(*wall, self.material_of(i));
                 let mut history = lists.history[q];
                 let resp = law.force(&kin, &mut history, 0.0);
@@ -1077,7 +1077,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                     worst.record(overlap / ri, overlap, ri, i, 0, Some(*wall));
                 }
                 let n = c.normal;
-                let kin = wall_kinematics::<V, S, L>(&c, self.v[i], self.w[i], ri, mi);
+                let kin = wall_kinematics::<V, S, L>(&c, surface, self.v[i], self.w[i], ri, mi);
                 let law = self
                     .wall_laws
                     .get(*wall, self.material.get(i).copied().unwrap_or(0));
@@ -1229,10 +1229,12 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
 }
 
 /// The kinematics of a particle (velocity `v`, spin `w`, radius `ri`, inverse mass `mi`) in
-/// contact `c` with a wall.
+/// contact `c` with a wall `surface`. The contact's wall velocity is that of the surface's
+/// material at the contact point (a turning drum's included).
 #[inline(always)]
 fn wall_kinematics<V: ParryVector, S: Spin, L: ContactForce<V, S>>(
     c: &WallContact<V>,
+    surface: &Surface<V>,
     v: V,
     w: S::Omega<V>,
     ri: f64,
@@ -1248,8 +1250,8 @@ fn wall_kinematics<V: ParryVector, S: Spin, L: ContactForce<V, S>>(
         PairProperties::wall(1.0 / mi, ri),
     );
     if L::ROLLING {
-        // Walls translate but do not spin.
-        kin.relative_spin = S::omega::<V>(w);
+        // Rolling is measured against the wall's own spin (a turning drum's Ω).
+        kin.relative_spin = S::omega::<V>(w) - surface.angular_velocity();
     }
     kin
 }

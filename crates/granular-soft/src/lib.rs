@@ -23,6 +23,8 @@
 //!   walls rigid or of a named material;
 //! - the force and torque on each wall ([`SoftEngine::wall_loads`]), walls driven by a force
 //!   ([`Servo`]), and the stress tensor in a region ([`SoftEngine::stress`]);
+//! - walls that turn (a [`Drum`](granular_scene::wall::Drum): its surface velocity enters
+//!   the friction);
 //! - [`timestep`]: contact times, the step for a target error, the Rayleigh time;
 //! - [`contacts`]: the contacts of the current state on request ([`SoftEngine::contacts`]),
 //!   for contact forces, coordination numbers and the contact stress.

@@ -1,14 +1,18 @@
 //! Walls as the soft engine sees them: planes (boxes are split into their faces, so a
-//! particle in a corner feels both) and parry shapes, each with a list of the particles near
-//! it.
+//! particle in a corner feels both), drums and parry shapes, each with a list of the
+//! particles near it.
 
-use granular_scene::wall::{ParryVector, ParryWall, Plane, SceneWall, Wall, WallContact, WallKind};
+use granular_core::Angular;
+use granular_scene::wall::{
+    Drum, ParryVector, ParryWall, Plane, SceneWall, Wall, WallContact, WallKind,
+};
 
 /// One contact surface.
 #[derive(Debug, Clone)]
 pub(crate) enum Surface<V: ParryVector> {
     Plane(Plane<V>),
     Shape(ParryWall<V>),
+    Drum(Drum<V>),
 }
 
 impl<V: ParryVector> Surface<V> {
@@ -17,6 +21,17 @@ impl<V: ParryVector> Surface<V> {
         match self {
             Self::Plane(p) => p.contact(centre, radius, t),
             Self::Shape(s) => s.contact(centre, radius, t),
+            Self::Drum(d) => d.contact(centre, radius, t),
+        }
+    }
+
+    /// The angular velocity of the surface's material (a turning drum's Ω â; zero for the
+    /// others), which rolling resistance measures the particle's spin against.
+    #[inline(always)]
+    pub(crate) fn angular_velocity(&self) -> V::Angular {
+        match self {
+            Self::Drum(d) => d.angular_velocity(),
+            Self::Plane(_) | Self::Shape(_) => V::Angular::ZERO,
         }
     }
 
@@ -26,6 +41,8 @@ impl<V: ParryVector> Surface<V> {
         match self {
             Self::Plane(p) => p.point() + p.motion().offset(t),
             Self::Shape(s) => s.motion().offset(t),
+            // A drum's turning leaves its geometry in place: only translation moves it.
+            Self::Drum(d) => d.motion().offset(t),
         }
     }
 }
@@ -39,6 +56,7 @@ pub(crate) fn surfaces<V: ParryVector>(walls: &[SceneWall<V>]) -> Vec<(Surface<V
             WallKind::Plane(p) => out.push((Surface::Plane(*p), w)),
             WallKind::Box(b) => out.extend(b.faces().iter().map(|f| (Surface::Plane(*f), w))),
             WallKind::Shape(s) => out.push((Surface::Shape(s.clone()), w)),
+            WallKind::Drum(d) => out.push((Surface::Drum(*d), w)),
         }
     }
     out

@@ -183,3 +183,29 @@ fn lees_edwards_is_not_modelled() {
         Err(ContactError::Unsupported(_))
     ));
 }
+
+#[test]
+fn a_turning_drum_is_refused_by_name_and_a_fixed_one_is_accepted() {
+    use granular_scene::wall::Drum;
+    let scene = |omega: f64| {
+        let drum = Drum::new(DVec2::ZERO, 1.0, 5.0)
+            .unwrap()
+            .rotating(omega)
+            .unwrap();
+        Scene::<DVec2>::builder()
+            .wall(SceneWall::new(
+                Plane::new(DVec2::new(0.0, -10.0), DVec2::Y).unwrap(),
+            ))
+            .wall(SceneWall::new(drum))
+            .particle(ParticleInit::new(DVec2::ZERO, 0.5))
+            .build()
+            .unwrap()
+    };
+    assert!(engine(scene(0.0), Settings::new(1e-3)).is_ok());
+    let err = engine(scene(0.3), Settings::new(1e-3)).unwrap_err();
+    assert!(
+        matches!(err, ContactError::RotatingWall { wall: 1 }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("wall 1 turns"), "{err}");
+}

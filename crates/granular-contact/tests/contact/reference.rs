@@ -134,7 +134,9 @@ fn faces<V: Space>(scene: &Scene<V, Spinning>) -> Vec<(usize, usize, V, V)> {
                     out.push((w, 2 * k + 1, b.hi(), -e));
                 }
             }
-            WallKind::Shape(_) => unreachable!("the random scenes have no shapes"),
+            WallKind::Shape(_) | WallKind::Drum(_) => {
+                unreachable!("the random scenes have no shapes or drums")
+            }
         }
     }
     out

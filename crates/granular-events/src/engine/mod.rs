@@ -509,7 +509,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
     /// Overlapping particles (naming the pair), particles penetrating a wall, non-finite
     /// state, Lees–Edwards boundaries with gravity, walls or fewer than four cells along a
     /// periodic axis, a periodic box shorter than two diameters, a law table that does not
-    /// cover the scene's materials, or invalid remedy parameters.
+    /// cover the scene's materials, invalid remedy parameters, or a turning wall
+    /// ([`EventsError::RotatingWall`]).
     pub fn build(self) -> Result<EventDriven<V, S, L, Q>, EventsError> {
         use granular_core::params::positive;
         let scene = self.scene;
@@ -530,6 +531,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
                 self.renumber_every,
             )?
         };
+        // A turning drum's surface moves along itself; the collision rule and the resting
+        // test see only translating walls.
+        if let Some(wall) = scene.walls().iter().position(SceneWall::is_rotating) {
+            return Err(EventsError::RotatingWall { wall });
+        }
         let p = scene.particles();
         let n = p.len();
         if n >= u32::MAX as usize {

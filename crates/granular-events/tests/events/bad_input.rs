@@ -180,3 +180,34 @@ fn lees_edwards_with_gravity_or_few_cells_and_tiny_periodic_boxes_are_unsupporte
         Err(EventsError::Unsupported(_))
     ));
 }
+
+#[test]
+fn a_turning_drum_is_refused_by_name_and_a_fixed_one_is_accepted() {
+    use granular_scene::wall::Drum;
+    let scene = |omega: f64| {
+        let drum = Drum::new(DVec2::ZERO, 1.0, 5.0)
+            .unwrap()
+            .rotating(omega)
+            .unwrap();
+        Scene::<DVec2>::builder()
+            .wall(SceneWall::new(
+                Plane::new(DVec2::new(0.0, -10.0), DVec2::Y).unwrap(),
+            ))
+            .wall(SceneWall::new(drum))
+            .particle(ParticleInit::new(DVec2::ZERO, 0.5).velocity(DVec2::new(1.0, 0.0)))
+            .build()
+            .unwrap()
+    };
+    // The fixed drum holds the disk: it returns from the far wall, 4.5 away, at t = 4.5.
+    let mut fixed = EventDriven::builder(scene(0.0), law()).build().unwrap();
+    fixed.advance_to(6.0).unwrap();
+    let x = fixed.scene().particles().positions()[0].x;
+    // After the bounce at t = 4.5 with e = 0.9 it moves back at 0.9 for 1.5.
+    assert!((x - (4.5 - 0.9 * 1.5)).abs() < 1e-9, "{x}");
+    let err = EventDriven::builder(scene(0.3), law()).build().unwrap_err();
+    assert!(
+        matches!(err, EventsError::RotatingWall { wall: 1 }),
+        "{err}"
+    );
+    assert!(err.to_string().contains("wall 1 turns"), "{err}");
+}

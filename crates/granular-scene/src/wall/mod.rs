@@ -4,15 +4,18 @@
 //! sphere of radius a, used by soft-potential and contact-dynamics engines) and a
 //! **time-of-impact query** for a sphere in free flight (used by the event-driven engine).
 //! Analytic [`Plane`]s and [`AxisBox`] containers are exact, also under uniform gravity; any
-//! parry shape becomes a wall through [`ParryWall`]. Every wall may move ([`Motion`]).
+//! parry shape becomes a wall through [`ParryWall`]; a [`Drum`] holds particles inside a
+//! circle or cylinder and may turn about its axis. Every wall may translate ([`Motion`]).
 
 mod axis_box;
+mod drum;
 mod flight;
 mod motion;
 mod parry_wall;
 mod plane;
 
 pub use axis_box::AxisBox;
+pub use drum::Drum;
 pub use flight::{Flight, GAP_TOLERANCE, Impact, conservative_advancement, first_downward_root};
 pub use motion::Motion;
 pub use parry_wall::{ParryVector, ParryWall};
@@ -62,6 +65,8 @@ pub enum WallKind<V: ParryVector> {
     Box(AxisBox<V>),
     /// A parry shape.
     Shape(ParryWall<V>),
+    /// The inside of a circle or cylinder, possibly turning about its axis.
+    Drum(Drum<V>),
 }
 
 /// A wall of a scene: its geometry and its material.
@@ -98,6 +103,16 @@ impl<V: ParryVector> SceneWall<V> {
     }
 }
 
+impl<V: ParryVector> SceneWall<V> {
+    /// Whether the wall turns (a [`Drum`] with Ω ≠ 0): its surface velocity then varies from
+    /// point to point, Ω × (p − c) plus the translation. Engines that model only
+    /// translating walls refuse such a wall.
+    #[must_use]
+    pub fn is_rotating(&self) -> bool {
+        matches!(&self.kind, WallKind::Drum(d) if d.omega() != 0.0)
+    }
+}
+
 impl<V: ParryVector> From<Plane<V>> for WallKind<V> {
     fn from(w: Plane<V>) -> Self {
         Self::Plane(w)
@@ -113,6 +128,11 @@ impl<V: ParryVector> From<ParryWall<V>> for WallKind<V> {
         Self::Shape(w)
     }
 }
+impl<V: ParryVector> From<Drum<V>> for WallKind<V> {
+    fn from(w: Drum<V>) -> Self {
+        Self::Drum(w)
+    }
+}
 
 impl<V: ParryVector> Wall<V> for SceneWall<V> {
     #[inline]
@@ -121,6 +141,7 @@ impl<V: ParryVector> Wall<V> for SceneWall<V> {
             WallKind::Plane(w) => w.contact(centre, radius, t),
             WallKind::Box(w) => w.contact(centre, radius, t),
             WallKind::Shape(w) => w.contact(centre, radius, t),
+            WallKind::Drum(w) => w.contact(centre, radius, t),
         }
     }
 
@@ -130,6 +151,7 @@ impl<V: ParryVector> Wall<V> for SceneWall<V> {
             WallKind::Plane(w) => w.time_of_impact(flight, horizon),
             WallKind::Box(w) => w.time_of_impact(flight, horizon),
             WallKind::Shape(w) => w.time_of_impact(flight, horizon),
+            WallKind::Drum(w) => w.time_of_impact(flight, horizon),
         }
     }
 
@@ -139,6 +161,7 @@ impl<V: ParryVector> Wall<V> for SceneWall<V> {
             WallKind::Plane(w) => w.motion(),
             WallKind::Box(w) => w.motion(),
             WallKind::Shape(w) => w.motion(),
+            WallKind::Drum(w) => w.motion(),
         }
     }
 }

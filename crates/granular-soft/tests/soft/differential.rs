@@ -2,8 +2,10 @@
 //! 3D, radii 1:3, random laws (linear or Hertz–Kuwabara–Kono normal laws with Cundall–Strack
 //! friction, with or without rolling resistance; a different law at the walls), periodic
 //! boxes of three to four and a half cut-offs on random axes, Lees–Edwards shear at random
-//! rates, planes (one vibrating), boxes and a ball wall — stepped with symplectic Euler (whose
-//! forces are those of the state the scene shows before the step). After each of K steps the
+//! rates, planes (one vibrating), boxes, a ball wall and a turning drum (whose surface
+//! velocity Ω â × (p − c) and spin the reference computes itself) — stepped with symplectic
+//! Euler (whose forces are those of the state the scene shows before the step). After each of
+//! K steps the
 //! engine's forces and torques equal the reference's to 1e-11 of the sum of the magnitudes of
 //! the contact forces (moments) on each particle: both evaluate the same law on the same
 //! state, so they differ by the roundoff of a few operations per contact, accumulated in the
@@ -17,7 +19,7 @@
 
 use glam::{DVec2, DVec3};
 use granular_core::{Angular, InertiaFactor, Spinning, rng};
-use granular_scene::wall::{AxisBox, Motion, ParryVector, ParryWall, Plane, SceneWall};
+use granular_scene::wall::{AxisBox, Drum, Motion, ParryVector, ParryWall, Plane, SceneWall};
 use granular_scene::{Engine, Mass, ParticleInit, Scene, ball_volume};
 use granular_soft::law::{
     ContactForce, CundallStrack, Frictional, HertzKuwabaraKono, LinearSpringDashpot, LinearVariant,
@@ -74,13 +76,43 @@ fn scene<V: BallWall>(case: &Case) -> Built<V> {
     let mut g = rng::stream(case.seed, 0);
     let cutoff = 2.0 * A_MAX + SKIN;
     let lengths = V::from_fn(|_| cutoff * g.random_range(3.05..4.5));
-    let periodic = case.periodic;
+    // A drum (walls = 3) closes every axis: its cross-section, plus two planes in 3D.
+    let drum = case.walls == 3;
+    let periodic = if drum { [false; 3] } else { case.periodic };
     let any_periodic = periodic[..V::DIM].iter().any(|&p| p);
     let sheared = case.sheared && periodic[0] && periodic[1];
     let mut faces = Vec::new();
     let mut walls = Vec::new();
     let boxed = case.walls == 1 && !any_periodic;
-    if boxed {
+    let drum_axis = V::moment(V::unit(0), V::unit(1));
+    let drum_radius = 0.5 * lengths.get(0).min(lengths.get(1));
+    let drum_centre = lengths * 0.5;
+    if drum {
+        let omega = g.random_range(-3.0..3.0);
+        let d = Drum::new(drum_centre, drum_axis, drum_radius)
+            .unwrap()
+            .rotating(omega)
+            .unwrap();
+        faces.push(Face::Drum {
+            centre: drum_centre,
+            axis: drum_axis,
+            radius: drum_radius,
+            omega,
+        });
+        walls.push(SceneWall::new(d));
+        for a in 2..V::DIM {
+            let up = V::unit(a);
+            let top = up * lengths.get(a);
+            for (point, normal) in [(V::ZERO, up), (top, -up)] {
+                faces.push(Face::Plane {
+                    point,
+                    normal,
+                    motion: Motion::Fixed,
+                });
+                walls.push(SceneWall::new(Plane::new(point, normal).unwrap()));
+            }
+        }
+    } else if boxed {
         let b = AxisBox::new(V::ZERO, lengths).unwrap();
         for f in b.faces() {
             faces.push(Face::Plane {
@@ -130,7 +162,8 @@ fn scene<V: BallWall>(case: &Case) -> Built<V> {
         let p = V::from_fn(|k| g.random_range(0.0..lengths.get(k)));
         let clear_of_walls = (0..V::DIM)
             .all(|k| periodic[k] || (p.get(k) > 0.98 * a && p.get(k) < lengths.get(k) - 0.98 * a))
-            && ball.is_none_or(|(c, rb)| (p - c).length() > rb + 0.98 * a);
+            && ball.is_none_or(|(c, rb)| (p - c).length() > rb + 0.98 * a)
+            && (!drum || V::off_axis(drum_axis, p - drum_centre).length() < drum_radius - 0.98 * a);
         let clear = x.iter().zip(&r).all(|(&q, &b)| {
             let mut d = p - q;
             for (k, _) in periodic
@@ -319,7 +352,7 @@ proptest! {
         kind in 0..3u8,
         periodic in 0..8u8,
         sheared in any::<bool>(),
-        walls in 0..3u8,
+        walls in 0..4u8,
     ) {
         let case = Case {
             seed,

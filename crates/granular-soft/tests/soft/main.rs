@@ -22,6 +22,7 @@ mod parry_walls;
 mod reference;
 mod resting_column;
 mod rolling_resistance;
+mod rotating_drum;
 mod servo_piston;
 mod spatial_order;
 mod step_limits;

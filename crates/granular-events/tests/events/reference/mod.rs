@@ -158,7 +158,9 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>> Reference<V, S, L> {
                         }
                     }
                 }
-                WallKind::Shape(_) => surfaces.push((Surface::Other(wall.clone()), k, None)),
+                WallKind::Shape(_) | WallKind::Drum(_) => {
+                    surfaces.push((Surface::Other(wall.clone()), k, None))
+                }
             }
         }
         Self {

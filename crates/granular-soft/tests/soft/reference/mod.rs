@@ -23,6 +23,8 @@ pub trait Geometry: Vector {
     fn spin_cross(omega: Self::Angular, r: Self) -> Self;
     /// r × f: the moment of f applied at r.
     fn moment(r: Self, f: Self) -> Self::Angular;
+    /// The part of r perpendicular to the unit axis â: r − (r·â)â (in 2D, â = ±ẑ, r itself).
+    fn off_axis(axis: Self::Angular, r: Self) -> Self;
 }
 
 impl Geometry for DVec2 {
@@ -31,6 +33,9 @@ impl Geometry for DVec2 {
     }
     fn moment(r: Self, f: Self) -> f64 {
         r.x * f.y - r.y * f.x
+    }
+    fn off_axis(_: f64, r: Self) -> Self {
+        r
     }
 }
 
@@ -45,6 +50,9 @@ impl Geometry for DVec3 {
     fn moment(r: Self, f: Self) -> DVec3 {
         Self::spin_cross(r, f)
     }
+    fn off_axis(axis: DVec3, r: Self) -> Self {
+        r - axis * (r.x * axis.x + r.y * axis.y + r.z * axis.z)
+    }
 }
 
 /// A wall face as the reference sees it.
@@ -58,6 +66,14 @@ pub enum Face<V: Vector> {
     },
     /// The outside of a resting ball.
     Ball { centre: V, radius: f64 },
+    /// The inside of a resting cylinder (a circle in 2D) about the line through `centre`
+    /// along the unit `axis`, its material turning at `omega` about that axis.
+    Drum {
+        centre: V,
+        axis: V::Angular,
+        radius: f64,
+        omega: f64,
+    },
 }
 
 /// The periodic box: its lengths, which axes wrap, and the Lees–Edwards shear
@@ -229,6 +245,25 @@ impl<V: Geometry, L: ContactForce<V, Spinning>> Reference<V, L> {
                         let dist = d.length();
                         (dist - radius - a, d * (1.0 / dist), V::ZERO)
                     }
+                    Face::Drum {
+                        centre,
+                        axis,
+                        radius,
+                        omega,
+                    } => {
+                        // The contact point is where the radial line through the centre
+                        // meets the cylinder; the material there moves at Ω â × (p − c).
+                        let d = V::off_axis(*axis, s.x[i] - *centre);
+                        let dist = d.length();
+                        let out = d * (1.0 / dist);
+                        let p = s.x[i] + out * (radius - dist);
+                        let surface = V::spin_cross(*axis * *omega, p - *centre);
+                        (radius - dist - a, -out, surface)
+                    }
+                };
+                let wall_spin = match face {
+                    Face::Drum { axis, omega, .. } => *axis * *omega,
+                    _ => V::Angular::default(),
                 };
                 if gap > 0.0 {
                     continue;
@@ -241,7 +276,7 @@ impl<V: Geometry, L: ContactForce<V, Spinning>> Reference<V, L> {
                     tangential_velocity: dv
                         - normal * dv.dot(normal)
                         - V::spin_cross(s.w[i] * a, normal),
-                    relative_spin: s.w[i],
+                    relative_spin: s.w[i] - wall_spin,
                     pair: PairProperties {
                         effective_mass: 1.0 / s.inv_mass[i],
                         effective_radius: a,
