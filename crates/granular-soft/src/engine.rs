@@ -21,6 +21,7 @@ use crate::servo::{Piston, Servo};
 use crate::wall_load::WallLoad;
 use crate::walls::{Surface, WallLists, surfaces};
 
+mod insert;
 mod step_check;
 
 /// Default largest overlap, as a fraction of the smaller radius, before a run stops with

@@ -70,6 +70,24 @@ pub enum SoftError {
         /// The most there may be, u32::MAX.
         limit: usize,
     },
+    /// A particle to insert overlaps a particle or a wall (or touches it: the gap must be
+    /// positive). The engine is unchanged.
+    #[error("particle {index} of the insertion overlaps {with}: surface gap {gap}")]
+    InsertionOverlap {
+        /// Its position in the batch.
+        index: usize,
+        /// What it overlaps ("particle 7", "wall 2").
+        with: String,
+        /// The surface gap (≤ 0).
+        gap: f64,
+    },
+    /// The engine cannot take a new particle: its material has no law in the engine, or the
+    /// integrator keeps state it cannot extend. The engine is unchanged.
+    #[error("cannot insert particles: {reason}")]
+    CannotInsert {
+        /// Why.
+        reason: String,
+    },
     /// `advance_to` a time in the past or not finite.
     #[error(transparent)]
     BackwardsInTime(#[from] BackwardsInTime),

@@ -124,6 +124,12 @@ pub trait Integrator<V: Vector, S: Spin>: Clone + core::fmt::Debug + Send {
     fn permute(&mut self, _order: &[u32]) -> bool {
         false
     }
+    /// The engine appended particles from index `first` on (their state is in `state`, with
+    /// no force yet): an integrator with per-particle state must extend it and return
+    /// `true`. The default returns `false`, and the engine refuses the insertion.
+    fn insert(&mut self, _state: &State<'_, V, S>, _first: usize) -> bool {
+        false
+    }
 }
 
 /// Velocity Verlet (kick–drift–kick): v½ = v + a dt/2, x ← x + v½ dt, forces at x, then
@@ -231,6 +237,14 @@ impl<V: Vector, S: Spin> Integrator<V, S> for VelocityVerlet<V, S> {
         true
     }
 
+    fn insert(&mut self, s: &State<'_, V, S>, first: usize) -> bool {
+        // Between calls the half-step columns are rebuilt by the next prediction: any value
+        // of the right length will do; the velocity keeps them meaningful.
+        self.half.extend_from_slice(&s.velocities[first..]);
+        self.half_w.extend_from_slice(&s.omegas[first..]);
+        true
+    }
+
     fn correct(&mut self, s: &mut State<'_, V, S>, dt: f64) {
         let hdt = 0.5 * dt;
         let columns = s
@@ -271,6 +285,10 @@ impl<V: Vector, S: Spin> Integrator<V, S> for SymplecticEuler {
     fn predict(&mut self, _state: &mut State<'_, V, S>, _dt: f64) {}
 
     fn permute(&mut self, _order: &[u32]) -> bool {
+        true
+    }
+
+    fn insert(&mut self, _state: &State<'_, V, S>, _first: usize) -> bool {
         true
     }
 

@@ -24,7 +24,7 @@
 //! - the force and torque on each wall ([`SoftEngine::wall_loads`]), walls driven by a force
 //!   ([`Servo`]), and the stress tensor in a region ([`SoftEngine::stress`]);
 //! - walls that turn (a [`Drum`](granular_scene::wall::Drum): its surface velocity enters
-//!   the friction);
+//!   the friction) and particles poured in between steps ([`Pour`], [`SoftEngine::insert`]);
 //! - [`timestep`]: contact times, the step for a target error, the Rayleigh time;
 //! - [`contacts`]: the contacts of the current state on request ([`SoftEngine::contacts`]),
 //!   for contact forces, coordination numbers and the contact stress.
@@ -61,6 +61,7 @@ mod near;
 mod neighbour;
 mod pair_laws;
 mod pairs;
+pub mod pour;
 mod reorder;
 pub mod servo;
 pub mod timestep;
@@ -74,5 +75,6 @@ pub use engine::{
 pub use error::SoftError;
 pub use integrator::{Gear5, Integrator, State, SymplecticEuler, VelocityVerlet};
 pub use law::ContactForce;
+pub use pour::Pour;
 pub use servo::Servo;
 pub use wall_load::WallLoad;

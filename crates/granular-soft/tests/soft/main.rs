@@ -13,6 +13,7 @@ mod energy_conservation;
 mod extreme_overlap;
 mod failed_steps;
 mod incline_friction;
+mod insertion;
 mod integrator_order;
 mod linear_restitution;
 mod monodisperse;
