@@ -9,7 +9,7 @@ img=docs/img
 cargo build --release --locked -p granular-examples --examples
 run() { ./target/release/examples/"$1" --out "$out/$1" > "$out/$1.txt"; }
 mkdir -p "$out"
-for scene in bouncing_ball_methods newton_cradle vibrated_bed shear_cell pile dla_gallery dla_multifractal; do
+for scene in bouncing_ball_methods newton_cradle vibrated_bed shear_cell pile rotating_drum dla_gallery dla_multifractal; do
     echo "running $scene"
     run "$scene"
 done
@@ -21,6 +21,8 @@ cp "$out/shear_cell/shear_cell_profile.svg" "$img/shear_cell_profile.svg"
 cp "$out/shear_cell/shear_cell_snapshot.svg" "$img/shear_cell_snapshot.svg"
 cp "$out/pile/pile_contact.svg" "$img/pile_contact.svg"
 cp "$out/pile/pile_soft.svg" "$img/pile_soft.svg"
+cp "$out/rotating_drum/snapshot.png" "$img/rotating_drum.png"
+cp "$out/rotating_drum/angle.svg" "$img/rotating_drum_angle.svg"
 cp "$out/dla_multifractal/measure.png" "$img/dla_harmonic_measure.png"
 cp "$out/dla_multifractal/ranked.svg" "$img/dla_harmonic_ranked.svg"
 cp "$out/dla_multifractal/dq.svg" "$img/dla_harmonic_dq.svg"

@@ -8,6 +8,7 @@ pub mod cooling;
 pub mod dla_gallery;
 pub mod newton_cradle;
 pub mod pile;
+pub mod rotating_drum;
 pub mod settling_pile;
 pub mod shear_cell;
 pub mod timing;
