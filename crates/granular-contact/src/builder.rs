@@ -41,7 +41,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactBuilder<V, S, L> {
     /// # Errors
     /// An invalid setting (h ≤ 0, θ outside [½, 1], …), a non-finite particle state, a pair
     /// or wall overlapping by more than the overlap tolerance (naming them), or a scene with
-    /// Lees–Edwards boundaries (not modelled).
+    /// Lees–Edwards boundaries or a turning wall (not modelled: [`ContactError::RotatingWall`]).
     pub fn build(self) -> Result<ContactDynamics<V, S, L>, ContactError> {
         ContactDynamics::new(self.scene, self.law, self.settings)
     }

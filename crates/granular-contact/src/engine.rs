@@ -120,6 +120,15 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         if scene.boundaries().lees_edwards.is_some() {
             return Err(ContactError::Unsupported("Lees–Edwards boundaries"));
         }
+        // Each wall's velocity is taken as one vector for all its contacts: a turning drum's
+        // is not.
+        if let Some(wall) = scene
+            .walls()
+            .iter()
+            .position(granular_scene::wall::SceneWall::is_rotating)
+        {
+            return Err(ContactError::RotatingWall { wall });
+        }
         let p = scene.particles();
         if p.len() >= MAX_PARTICLES {
             return Err(ContactError::Unsupported("2^31 particles or more"));
