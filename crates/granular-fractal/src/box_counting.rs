@@ -321,11 +321,9 @@ impl<V: Vector> Grid<V> {
                 (lo, hi - lo, Some(r))
             }
         };
+        let shifted = positions.iter().map(|&p| (p - origin).max(V::ZERO));
         Self {
-            shifted: positions
-                .iter()
-                .map(|&p| (p - origin).max(V::ZERO))
-                .collect(),
+            shifted: crate::occupancy::z_ordered(shifted, extent),
             extent,
             size: extent.max_element(),
             radius,
@@ -339,45 +337,71 @@ impl<V: Vector> Grid<V> {
         combine: OffsetCount,
         occupancy: &mut Occupancy,
     ) -> Result<f64, FractalError> {
-        let mut counts = Vec::with_capacity(offsets);
-        for k in 0..offsets {
-            let shift = roberts::<V>(k);
+        let counts = shifted_grid_counts(
+            &self.shifted,
+            self.extent,
+            ell,
+            offsets,
+            self.radius,
+            occupancy,
+        )?;
+        let n = counts.iter().map(|c| c.0 as f64);
+        Ok(match combine {
+            OffsetCount::Minimum => n.fold(f64::INFINITY, f64::min),
+            OffsetCount::Mean => n.sum::<f64>() / counts.len() as f64,
+        })
+    }
+}
+
+/// The number of occupied boxes on each grid of side `ell` shifted by the first `offsets`
+/// offsets of the Roberts sequence, with the grid's layout: the counting kernel of box
+/// counting and of the box moments. `points` are relative to the lower corner of the box of
+/// sides `extent`; with a `radius` a box counts if a ball of that radius reaches into it.
+///
+/// # Errors
+/// A grid of 2⁶⁴ − 1 boxes or more.
+pub(crate) fn shifted_grid_counts<V: Vector>(
+    points: &[V],
+    extent: V,
+    ell: f64,
+    offsets: usize,
+    radius: Option<f64>,
+    occupancy: &mut Occupancy,
+) -> Result<Vec<(usize, Layout)>, FractalError> {
+    (0..offsets)
+        .map(|k| {
             let layout =
-                Layout::new(ell, self.extent, shift).ok_or(FractalError::TooManyBoxes {
+                Layout::new(ell, extent, roberts::<V>(k)).ok_or(FractalError::TooManyBoxes {
                     size: ell,
-                    extent: self.size,
+                    extent: extent.max_element(),
                 })?;
-            let n = match self.radius {
+            let n = match radius {
                 None => occupancy.count(
                     layout.boxes,
-                    self.shifted.len(),
+                    points.len(),
                     &PointFill {
-                        points: &self.shifted,
+                        points,
                         layout: &layout,
                     },
                 ),
                 Some(radius) => occupancy.count(
                     layout.boxes,
-                    self.shifted.len() << V::DIM,
+                    points.len() << V::DIM,
                     &BallFill {
-                        points: &self.shifted,
+                        points,
                         layout: &layout,
                         radius,
                     },
                 ),
             };
-            counts.push(n as f64);
-        }
-        Ok(match combine {
-            OffsetCount::Minimum => counts.iter().copied().fold(f64::INFINITY, f64::min),
-            OffsetCount::Mean => counts.iter().sum::<f64>() / counts.len() as f64,
+            Ok((n, layout))
         })
-    }
+        .collect()
 }
 
 /// Offset `k` of the Roberts R_d low-discrepancy sequence, as fractions of a box side;
 /// offset 0 is the aligned grid.
-pub(crate) fn roberts<V: Vector>(k: usize) -> [f64; 3] {
+fn roberts<V: Vector>(k: usize) -> [f64; 3] {
     // 1/φ_d^(a+1), φ_d the positive root of x^(d+1) = x + 1.
     const ALPHA: [[f64; 3]; 2] = [
         [0.754_877_666_246_692_7, 0.569_840_290_998_053_3, 0.0],
@@ -428,9 +452,12 @@ impl Layout {
         })
     }
 
+    /// The box index along axis `a` of coordinate `x`: ⌊x/ℓ + shift⌋, clamped to the grid.
+    /// The saturating cast is that floor clamped below at 0 (and NaN to 0) without the call
+    /// into libm that `f64::floor` is on targets without SSE4.1.
     #[inline]
     pub fn index(&self, a: usize, x: f64) -> u64 {
-        ((x * self.inv + self.shift[a]).floor().max(0.0) as u64).min(self.n[a] - 1)
+        ((x * self.inv + self.shift[a]) as u64).min(self.n[a] - 1)
     }
 
     /// The dense key of the box holding `p` (relative to the grid's corner).
@@ -442,9 +469,9 @@ impl Layout {
     }
 }
 
-pub(crate) struct PointFill<'a, V> {
-    pub points: &'a [V],
-    pub layout: &'a Layout,
+struct PointFill<'a, V> {
+    points: &'a [V],
+    layout: &'a Layout,
 }
 
 impl<V: Vector> Fill for PointFill<'_, V> {

@@ -59,6 +59,7 @@ pub mod read;
 pub mod sandbox;
 pub mod scales;
 pub mod test_fractals;
+mod tree;
 
 pub use box_counting::{BoxCounting, Mass, OffsetCount};
 pub use correlation::{Correlation, EdgeCorrection};

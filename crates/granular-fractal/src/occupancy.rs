@@ -12,6 +12,8 @@ const MIN_BITMAP_BITS: u64 = 1 << 20;
 
 const EMPTY: u64 = u64::MAX;
 
+use granular_core::Vector;
+
 /// Reusable storage for counting occupied boxes.
 #[derive(Debug, Default)]
 pub(crate) struct Occupancy {
@@ -134,10 +136,64 @@ impl Occupancy {
     }
 }
 
+/// The points (inside the box [0, `extent`]) sorted along the Z-order (Morton) curve.
+///
+/// A distinct count does not depend on the order of insertion, but neighbours on the curve
+/// are neighbours in space at every scale, so consecutive insertions fall in the same or
+/// neighbouring words of the bitmap at every box size, and the count runs from the cache.
+pub(crate) fn z_ordered<V: Vector>(points: impl Iterator<Item = V>, extent: V) -> Vec<V> {
+    let bits = 64 / V::DIM as u32;
+    let top = ((1u64 << bits) - 1) as f64;
+    let scale = V::from_fn(|a| {
+        let e = extent.get(a);
+        if e > 0.0 { top / e } else { 0.0 }
+    });
+    let mut keyed: Vec<(u64, V)> = points
+        .map(|p| {
+            let key = (0..V::DIM).fold(0u64, |key, a| {
+                let q = ((p.get(a) * scale.get(a)) as u64).min(top as u64);
+                key | (spread(q, V::DIM) << a)
+            });
+            (key, p)
+        })
+        .collect();
+    keyed.sort_unstable_by_key(|k| k.0);
+    keyed.into_iter().map(|k| k.1).collect()
+}
+
+/// The bits of `q` (32 of them in 2D, 21 in 3D) spaced `dim` apart.
+fn spread(q: u64, dim: usize) -> u64 {
+    if dim == 2 {
+        let mut x = q & 0xffff_ffff;
+        x = (x | (x << 16)) & 0x0000_ffff_0000_ffff;
+        x = (x | (x << 8)) & 0x00ff_00ff_00ff_00ff;
+        x = (x | (x << 4)) & 0x0f0f_0f0f_0f0f_0f0f;
+        x = (x | (x << 2)) & 0x3333_3333_3333_3333;
+        (x | (x << 1)) & 0x5555_5555_5555_5555
+    } else {
+        let mut x = q & 0x1f_ffff;
+        x = (x | (x << 32)) & 0x001f_0000_0000_ffff;
+        x = (x | (x << 16)) & 0x001f_0000_ff00_00ff;
+        x = (x | (x << 8)) & 0x100f_00f0_0f00_f00f;
+        x = (x | (x << 4)) & 0x10c3_0c30_c30c_30c3;
+        (x | (x << 2)) & 0x1249_2492_4924_9249
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
     use proptest::prelude::*;
+
+    /// Against interleaving bit by bit.
+    #[test]
+    fn spread_spaces_the_bits() {
+        for (q, dim) in [(0xdead_beef_u64, 2), (0x1f_ffff, 3), (0x15_a5a5, 3), (1, 2)] {
+            let bits = 64 / dim as u32;
+            let want = (0..bits).fold(0u64, |w, b| w | (((q >> b) & 1) << (dim as u32 * b)));
+            assert_eq!(spread(q, dim), want, "{q:#x} in {dim}D");
+        }
+    }
 
     proptest! {
         #![proptest_config(ProptestConfig::with_cases(64))]

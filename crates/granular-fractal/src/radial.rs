@@ -4,11 +4,12 @@
 //! geometric series of radii; bin k holds the points with `edges[k−1] < d ≤ edges[k]` (bin 0
 //! everything up to `edges[0]`, the centre itself included).
 
-use granular_core::{CellGrid, Vector, rng};
+use granular_core::{Vector, rng};
 use rand::RngExt;
 
 use crate::error::FractalError;
 use crate::geometry::SetGeometry;
+use crate::tree::KdTree;
 
 /// Centres are split round-robin into this many batches for the sampling error.
 pub(crate) const BATCHES: usize = 8;
@@ -17,7 +18,7 @@ pub(crate) const BATCHES: usize = 8;
 #[derive(Debug, Clone)]
 pub(crate) struct Bins {
     pub edges: Vec<f64>,
-    squared: Vec<f64>,
+    pub squared: Vec<f64>,
     log2_first: f64,
     per_log2: f64,
 }
@@ -56,8 +57,11 @@ impl Bins {
         if d2 <= self.squared[0] {
             return Some(0);
         }
-        let guess = (rough_log2(d2) - self.log2_first) * self.per_log2;
-        let mut k = (guess.max(0.0).ceil() as usize).min(last);
+        // The ceiling by a cast (the guess is non-negative): `f64::ceil` is a call into libm
+        // on targets without SSE4.1, and this lookup runs once per pair.
+        let guess = ((rough_log2(d2) - self.log2_first) * self.per_log2).max(0.0);
+        let whole = guess as usize;
+        let mut k = (whole + usize::from((whole as f64) < guess)).min(last);
         while k > 0 && d2 <= self.squared[k - 1] {
             k -= 1;
         }
@@ -131,31 +135,11 @@ fn reach<V: Vector>(geometry: &SetGeometry<V>, p: V, edges: &[f64]) -> Option<us
     edges.iter().rposition(|&r| geometry.inside(p, r))
 }
 
-/// A grid for ball queries up to `radius` over the set.
-pub(crate) fn ball_grid<V: Vector>(
-    geometry: &SetGeometry<V>,
-    positions: &[V],
-    cell: f64,
-) -> Result<CellGrid<V>, FractalError> {
-    let pad = V::splat(cell);
-    let (lo, hi) = (geometry.lower_corner() - pad, geometry.upper_corner() + pad);
-    let extent = hi - lo;
-    // Coarsen the cells if a huge, sparse set would need too many.
-    let mut side = cell;
-    let cells = |s: f64| (0..V::DIM).map(|a| extent.get(a) / s).product::<f64>();
-    while cells(side) > (granular_core::cell_grid::MAX_CELLS / 2) as f64 {
-        side *= 2.0;
-    }
-    let mut grid = CellGrid::new(lo, hi, side, [false; 3])?;
-    grid.rebuild(positions);
-    Ok(grid)
-}
-
 /// Calls `each(batch, histogram)` for every centre with the histogram of its distances, up
 /// to the bin it reaches (the slice's length).
 pub(crate) fn for_each_centre<V: Vector>(
     positions: &[V],
-    grid: &CellGrid<V>,
+    tree: &KdTree<V>,
     centres: &Centres,
     bins: &Bins,
     mut each: impl FnMut(usize, &[u64]),
@@ -163,12 +147,7 @@ pub(crate) fn for_each_centre<V: Vector>(
     let mut hist = vec![0u64; bins.edges.len()];
     for (j, (&c, &k)) in centres.index.iter().zip(&centres.reach).enumerate() {
         hist.fill(0);
-        let r = bins.edges[k];
-        grid.for_each_within(positions[c], r, positions, |_, _, d2| {
-            if let Some(b) = bins.of(d2) {
-                hist[b] += 1;
-            }
-        });
+        tree.shell_counts(positions[c], bins, k, &mut hist);
         each(j % BATCHES, &hist[..=k]);
     }
 }

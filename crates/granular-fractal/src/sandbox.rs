@@ -9,6 +9,7 @@ use crate::fit::FitRange;
 use crate::frame::GridFrame;
 use crate::radial::{self, BatchSums, Bins};
 use crate::scales::Scales;
+use crate::tree::KdTree;
 
 /// How the masses around the centres are averaged at each radius.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
@@ -143,9 +144,9 @@ impl Estimator for Sandbox {
             self.centres,
             self.seed,
         )?;
-        let grid = radial::ball_grid(&geometry, positions, 0.5 * largest)?;
+        let tree = KdTree::new(positions);
         let mut sums = BatchSums::new(bins.edges.len(), centres.index.len());
-        radial::for_each_centre(positions, &grid, &centres, &bins, |b, hist| {
+        radial::for_each_centre(positions, &tree, &centres, &bins, |b, hist| {
             let mut m = 0u64;
             sums.add(
                 b,

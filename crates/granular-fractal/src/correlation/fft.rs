@@ -77,6 +77,9 @@ impl Occupancy {
     }
 }
 
+/// Lines transformed together along a strided axis.
+const LINES: usize = 16;
+
 /// The d-dimensional FFT by lines along each axis (inverse unnormalised).
 fn transform(
     data: &mut [Complex<f64>],
@@ -94,17 +97,27 @@ fn transform(
         if stride == 1 {
             fft.process(data);
         } else {
+            // Lines along a strided axis are gathered [`LINES`] at a time, so that each
+            // read and write of the grid touches a run of neighbouring cells.
             let block = stride * n;
-            let mut line = vec![Complex::new(0.0, 0.0); n];
+            let mut lines = vec![Complex::new(0.0, 0.0); LINES * n];
             let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
             for chunk in data.chunks_mut(block) {
-                for s in 0..stride {
-                    for (k, z) in line.iter_mut().enumerate() {
-                        *z = chunk[s + k * stride];
+                for s0 in (0..stride).step_by(LINES) {
+                    let width = LINES.min(stride - s0);
+                    let lines = &mut lines[..width * n];
+                    for k in 0..n {
+                        let row = &chunk[s0 + k * stride..s0 + k * stride + width];
+                        for (l, &z) in row.iter().enumerate() {
+                            lines[l * n + k] = z;
+                        }
                     }
-                    fft.process_with_scratch(&mut line, &mut scratch);
-                    for (k, z) in line.iter().enumerate() {
-                        chunk[s + k * stride] = *z;
+                    fft.process_with_scratch(lines, &mut scratch);
+                    for k in 0..n {
+                        let row = &mut chunk[s0 + k * stride..s0 + k * stride + width];
+                        for (l, z) in row.iter_mut().enumerate() {
+                            *z = lines[l * n + k];
+                        }
                     }
                 }
             }

@@ -10,8 +10,9 @@ use crate::estimate::{Curve, Estimate, Method, Relation, ScalePoint};
 use crate::estimator::{Estimator, common_setters, self_similar_setter};
 use crate::fit::FitRange;
 use crate::frame::GridFrame;
-use crate::radial::{self, Bins};
+use crate::radial::Bins;
 use crate::scales::Scales;
+use crate::tree::KdTree;
 
 /// The default budget of the occupancy grid: 2^23 complex cells, 128 MiB.
 pub const DEFAULT_FFT_CELLS: usize = 1 << 23;
@@ -173,7 +174,7 @@ impl Estimator for Correlation {
             bins: &bins,
             budget: self.fft_cells,
         }
-        .count(&geometry, positions, &framed, lo, hi)?;
+        .count(positions, &framed, lo, hi);
         let n = positions.len() as f64;
         let e = &bins.edges;
         let d = V::DIM as i32;
@@ -219,14 +220,7 @@ struct PairCounter<'a> {
 
 impl PairCounter<'_> {
     /// Ordered pairs per bin (bin k: distances in (edges[k−1], edges[k]]).
-    fn count<V: Vector>(
-        &self,
-        geometry: &crate::geometry::SetGeometry<V>,
-        positions: &[V],
-        framed: &[V],
-        lo: V,
-        hi: V,
-    ) -> Result<Vec<f64>, FractalError> {
+    fn count<V: Vector>(&self, positions: &[V], framed: &[V], lo: V, hi: V) -> Vec<f64> {
         let e = &self.bins.edges;
         let last = e.len() - 1;
         let largest = e[last];
@@ -237,14 +231,9 @@ impl PairCounter<'_> {
             .position(|&r| r >= CELLS_PER_SWITCH * h)
             .unwrap_or(last);
         let mut pairs = vec![0.0; e.len()];
-        let grid = radial::ball_grid(geometry, positions, e[switch])?;
-        grid.for_each_pair_within(e[switch], positions, |_, _, _, d2| {
-            if let Some(b) = self.bins.of(d2) {
-                pairs[b] += 2.0;
-            }
-        });
+        KdTree::new(positions).pair_counts(self.bins, switch, &mut pairs);
         if switch == last {
-            return Ok(pairs);
+            return pairs;
         }
         let mut occupancy = fft::Occupancy::new(padded);
         let mut cell = vec![0usize; V::DIM];
@@ -266,7 +255,7 @@ impl PairCounter<'_> {
                 pairs[b] += count.round();
             }
         });
-        Ok(pairs)
+        pairs
     }
 
     /// Cell side, padded cells per axis and the largest offset per axis of the occupancy

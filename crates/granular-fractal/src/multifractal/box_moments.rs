@@ -5,7 +5,7 @@ use core::ops::Range;
 use granular_core::{PointSet, Vector};
 
 use super::{Measure, Spectrum, SpectrumMethod, SpectrumPoint, check_orders};
-use crate::box_counting::{Layout, PointFill, commensurate_divisor_sizes, divisor_sizes, roberts};
+use crate::box_counting::{Layout, commensurate_divisor_sizes, divisor_sizes, shifted_grid_counts};
 use crate::error::FractalError;
 use crate::fit::{self, FitRange};
 use crate::occupancy::Occupancy;
@@ -150,26 +150,15 @@ impl BoxMoments {
         shifted: &[V],
         occupancy: &mut Occupancy,
     ) -> Result<Layout, FractalError> {
-        let mut best: Option<(usize, Layout)> = None;
-        for k in 0..self.offsets {
-            let layout =
-                Layout::new(ell, extent, roberts::<V>(k)).ok_or(FractalError::TooManyBoxes {
-                    size: ell,
-                    extent: extent.max_element(),
-                })?;
-            let fill = PointFill {
-                points: shifted,
-                layout: &layout,
-            };
-            let n = occupancy.count(layout.boxes, shifted.len(), &fill);
-            if best.as_ref().is_none_or(|(m, _)| n < *m) {
-                best = Some((n, layout));
-            }
-        }
-        best.map(|b| b.1).ok_or(FractalError::TooManyBoxes {
-            size: ell,
-            extent: extent.max_element(),
-        })
+        let counts = shifted_grid_counts(shifted, extent, ell, self.offsets, None, occupancy)?;
+        counts
+            .into_iter()
+            .reduce(|best, c| if c.0 < best.0 { c } else { best })
+            .map(|b| b.1)
+            .ok_or(FractalError::TooManyBoxes {
+                size: ell,
+                extent: extent.max_element(),
+            })
     }
 
     /// The point at order `q` from the box masses at each scale, fitted over `fitted`.

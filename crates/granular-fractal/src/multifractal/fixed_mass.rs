@@ -8,7 +8,9 @@ use rand::RngExt;
 use super::{Measure, Spectrum, SpectrumMethod, SpectrumPoint, check_orders};
 use crate::error::FractalError;
 use crate::fit::{self, FitRange};
+use crate::radial::Bins;
 use crate::scales::geometric;
+use crate::tree::KdTree;
 
 /// Generalized dimensions from the radii of balls of fixed mass (Badii and Politi 1985).
 ///
@@ -180,10 +182,10 @@ impl FixedMass {
         let weights = measure.weights();
         let geometry = crate::geometry::SetGeometry::of(measure)?;
         let top = masses[masses.len() - 1];
-        // Cells of a few particle sizes: most centres lie where the measure is dense, and
-        // their balls are small; the search widens by factors of 2 until it holds `top`.
+        // Most centres lie where the measure is dense, and their balls are small: the search
+        // starts at a few particle sizes and widens by factors of 2 until it holds `top`.
         let start = 2.0 * geometry.particle_size();
-        let grid = crate::radial::ball_grid(&geometry, positions, 2.0 * start)?;
+        let tree = KdTree::weighted(positions, weights);
         let cumulative: Vec<f64> = weights
             .iter()
             .scan(0.0, |s, &w| {
@@ -193,27 +195,22 @@ impl FixedMass {
             .collect();
         let mut rng = rng::stream(self.seed, 0);
         let mut rows = Vec::with_capacity(self.centres);
-        let mut near: Vec<(f64, f64)> = Vec::new();
         for _ in 0..self.centres {
             let u = rng.random::<f64>() * cumulative[cumulative.len() - 1];
             let c = cumulative
                 .partition_point(|&s| s < u)
                 .min(positions.len() - 1);
+            let ball = Ball {
+                tree: &tree,
+                centre: c,
+                at: positions[c],
+                own: weights[c],
+            };
             let mut r = start;
-            loop {
-                near.clear();
-                grid.for_each_within(positions[c], r, positions, |j, _, d2| {
-                    if j != c {
-                        near.push((d2, weights[j]));
-                    }
-                });
-                let held: f64 = near.iter().map(|n| n.1).sum();
-                if held >= top || r > 2.0 * geometry.size() {
-                    break;
-                }
+            while ball.mass_within(r) < top && r <= 2.0 * geometry.size() {
                 r *= 2.0;
             }
-            if let Some(row) = ball_radii(&mut near, masses) {
+            if let Some(row) = ball.radii(r, start, masses) {
                 rows.push(row);
             }
         }
@@ -229,56 +226,91 @@ impl FixedMass {
     }
 }
 
-/// Buckets of the partial sort in [`ball_radii`].
-const BUCKETS: usize = 1024;
+/// Shells per factor 2 in radius on which a ball's mass is histogrammed.
+const SHELLS_PER_OCTAVE: f64 = 8.0;
 
-/// ln of the smallest distance at which the `(d², weight)` pairs, taken nearest first, hold
-/// each mass; `None` if a mass is never reached or is reached at distance 0.
-///
-/// The pairs are bucketed by ln d² and only the bucket in which a mass is reached is
-/// sorted: the radii are those of a full sort at a cost linear in the pairs.
-fn ball_radii(near: &mut [(f64, f64)], masses: &[f64]) -> Option<Vec<f64>> {
-    let positive = near.iter().map(|n| n.0).filter(|&d| d > 0.0);
-    let lo = positive.clone().fold(f64::INFINITY, f64::min);
-    let hi = positive.fold(0.0, f64::max);
-    if !(lo.is_finite() && hi > 0.0) {
-        return None;
+/// The ball around one centre, over the tree of the measure.
+struct Ball<'a, V> {
+    tree: &'a KdTree<V>,
+    centre: usize,
+    at: V,
+    own: f64,
+}
+
+impl<V: Vector> Ball<'_, V> {
+    /// The weight of the other points within `r`.
+    fn mass_within(&self, r: f64) -> f64 {
+        let bins = Bins::new(vec![0.5 * r, r]);
+        let mut hist = [0.0; 2];
+        self.tree.shell_weights(self.at, &bins, 1, &mut hist);
+        hist[0] + hist[1] - self.own
     }
-    let (a, span) = (lo.ln(), (hi / lo).ln().max(1e-300));
-    let bucket = |d2: f64| {
-        if d2 <= 0.0 {
-            0
-        } else {
-            (((d2.ln() - a) / span * BUCKETS as f64) as usize).min(BUCKETS - 1)
-        }
-    };
-    near.sort_unstable_by_key(|n| bucket(n.0));
-    let mut out = Vec::with_capacity(masses.len());
-    let (mut held, mut start) = (0.0, 0);
-    let mut masses = masses.iter().copied().peekable();
-    while start < near.len() {
-        let b = bucket(near[start].0);
-        let end = start + near[start..].partition_point(|n| bucket(n.0) == b);
-        let in_bucket: f64 = near[start..end].iter().map(|n| n.1).sum();
-        if masses.peek().is_some_and(|&m| held + in_bucket >= m) {
-            let run = &mut near[start..end];
-            run.sort_unstable_by(|x, y| x.0.total_cmp(&y.0));
-            for &(d2, w) in run.iter() {
-                held += w;
-                while let Some(m) = masses.next_if(|&m| held >= m) {
-                    let _ = m;
+
+    /// ln of the smallest distance at which the other points within `reach` (`start`·2^k),
+    /// taken nearest first, hold each mass; `None` if a mass is never reached or is reached
+    /// at distance 0.
+    ///
+    /// The ball's mass is histogrammed on [`SHELLS_PER_OCTAVE`] shells per octave, whole
+    /// tree nodes at once, and only the shells in which a mass is reached are sorted point
+    /// by point: the radii of a full sort of the ball at the cost of a few shells.
+    fn radii(&self, reach: f64, start: f64, masses: &[f64]) -> Option<Vec<f64>> {
+        let octaves = (reach / start).log2().round().max(1.0);
+        let shells = (SHELLS_PER_OCTAVE * octaves) as usize;
+        let bins = Bins::new(geometric(reach * (-octaves).exp2(), reach, shells + 1));
+        let mut mass = vec![0.0; shells + 1];
+        self.tree.shell_weights(self.at, &bins, shells, &mut mass);
+        // The centre itself, at d² = 0, is not part of its ball.
+        mass[0] -= self.own;
+        let mut out = Vec::with_capacity(masses.len());
+        let mut walk = Walk::default();
+        for &m in masses {
+            loop {
+                if let Some(d2) = walk.last.filter(|_| walk.held >= m) {
                     if d2 <= 0.0 {
                         return None;
                     }
                     out.push(0.5 * d2.ln());
+                    break;
+                }
+                if walk.run.is_empty() {
+                    let k = walk.shell;
+                    if k > shells {
+                        return None;
+                    }
+                    if walk.held + mass[k] < m {
+                        (walk.held, walk.last, walk.shell) = (walk.held + mass[k], None, k + 1);
+                        continue;
+                    }
+                    let inner = if k == 0 { -1.0 } else { bins.squared[k - 1] };
+                    self.tree
+                        .for_each_in_shell(self.at, inner, bins.squared[k], |j, d2, w| {
+                            if j != self.centre {
+                                walk.run.push((d2, w));
+                            }
+                        });
+                    // Farthest first, taken from the back.
+                    walk.run.sort_unstable_by(|a, b| b.0.total_cmp(&a.0));
+                    walk.shell += 1;
+                    continue;
+                }
+                if let Some((d2, w)) = walk.run.pop() {
+                    walk.held += w;
+                    walk.last = Some(d2);
                 }
             }
-        } else {
-            held += in_bucket;
         }
-        start = end;
+        Some(out)
     }
-    (masses.peek().is_none()).then_some(out)
+}
+
+/// Where the walk out from a centre has got to: the mass held, the shell to open next, the
+/// sorted points of the open shell not yet taken, and the last point taken.
+#[derive(Default)]
+struct Walk {
+    held: f64,
+    shell: usize,
+    run: Vec<(f64, f64)>,
+    last: Option<f64>,
 }
 
 /// The measured ln r over ln p, from which every q is solved.
@@ -380,5 +412,84 @@ impl Curves {
             alpha,
             f: q * alpha - tau,
         })
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+    use glam::DVec2;
+    use proptest::prelude::*;
+
+    /// The reference: every other point within `reach`, sorted by distance, summed nearest
+    /// first.
+    fn by_full_sort(
+        points: &[DVec2],
+        weights: &[f64],
+        c: usize,
+        reach: f64,
+        masses: &[f64],
+    ) -> Option<Vec<f64>> {
+        let mut near: Vec<(f64, f64)> = (0..points.len())
+            .filter(|&j| j != c)
+            .map(|j| ((points[j] - points[c]).length_squared(), weights[j]))
+            .filter(|&(d2, _)| d2 <= reach * reach)
+            .collect();
+        near.sort_by(|a, b| a.0.total_cmp(&b.0));
+        let mut held = 0.0;
+        let mut taken = near.iter();
+        let mut out = Vec::new();
+        let mut last = None;
+        for &m in masses {
+            while held < m {
+                let &(d2, w) = taken.next()?;
+                held += w;
+                last = Some(d2);
+            }
+            let d2 = last?;
+            if d2 <= 0.0 {
+                return None;
+            }
+            out.push(0.5 * d2.ln());
+        }
+        Some(out)
+    }
+
+    proptest! {
+        #![proptest_config(ProptestConfig::with_cases(48))]
+
+        /// Weights are multiples of 1/64, so every sum is exact in any order and the two
+        /// must agree to the last bit; lattice points give ties with the shell edges.
+        #[test]
+        fn ball_radii_equal_those_of_a_full_sort(
+            raw in prop::collection::vec((0u8..40, 0u8..40, 1u8..8), 2..250),
+            octaves in 1i32..5,
+        ) {
+            let points: Vec<DVec2> = raw
+                .iter()
+                .map(|&(x, y, _)| DVec2::new(f64::from(x), f64::from(y)) * 0.25)
+                .collect();
+            let weights: Vec<f64> = raw.iter().map(|&(_, _, w)| f64::from(w) / 64.0).collect();
+            let total: f64 = weights.iter().sum();
+            let tree = KdTree::weighted(&points, &weights);
+            let start = 0.5;
+            let reach = start * 2f64.powi(octaves);
+            let masses: Vec<f64> = [1.0, 3.0, 8.0, 20.0, 64.0]
+                .iter()
+                .map(|&k| k / 64.0)
+                .filter(|&m| m < total)
+                .collect();
+            for c in (0..points.len()).step_by(5) {
+                let ball = Ball { tree: &tree, centre: c, at: points[c], own: weights[c] };
+                let want = by_full_sort(&points, &weights, c, reach, &masses);
+                prop_assert_eq!(ball.radii(reach, start, &masses), want);
+                let inside: f64 = (0..points.len())
+                    .filter(|&j| j != c && (points[j] - points[c]).length_squared() <= reach * reach)
+                    .map(|j| weights[j])
+                    .sum();
+                // Exact sums of multiples of 1/64: equal to the bit.
+                prop_assert_eq!(ball.mass_within(reach).to_bits(), inside.to_bits());
+            }
+        }
     }
 }
