@@ -139,7 +139,7 @@ fn reach<V: Vector>(geometry: &SetGeometry<V>, p: V, edges: &[f64]) -> Option<us
 /// to the bin it reaches (the slice's length).
 pub(crate) fn for_each_centre<V: Vector>(
     positions: &[V],
-    tree: &KdTree<V>,
+    tree: &KdTree<'_, V>,
     centres: &Centres,
     bins: &Bins,
     mut each: impl FnMut(usize, &[u64]),

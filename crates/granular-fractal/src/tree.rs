@@ -63,9 +63,17 @@ enum Hit<'a, V> {
     Point(usize),
 }
 
-/// The tree: the points in tree order, their original indices, and the nodes (root first).
+/// Sets of up to this many points are copied in tree order (384 MiB of 3D points at most), so
+/// that leaves read contiguous runs; a larger set is read through the index, which bounds the
+/// tree's memory to the index and the nodes.
+const COPY_LIMIT: usize = 1 << 24;
+
+/// The tree: the points (in tree order if copied), their original indices, and the nodes
+/// (root first).
 #[derive(Debug, Clone)]
-pub(crate) struct KdTree<V> {
+pub(crate) struct KdTree<'a, V> {
+    positions: &'a [V],
+    /// The points in tree order; empty above [`COPY_LIMIT`].
     points: Vec<V>,
     index: Vec<u32>,
     nodes: Vec<Node<V>>,
@@ -73,18 +81,30 @@ pub(crate) struct KdTree<V> {
     weights: Vec<f64>,
 }
 
-impl<V: Vector> KdTree<V> {
+impl<'a, V: Vector> KdTree<'a, V> {
     /// The tree of `positions` (at most 2³² points), in O(N log N).
-    pub fn new(positions: &[V]) -> Self {
-        let mut items: Vec<(V, u32)> = positions
-            .iter()
-            .enumerate()
-            .map(|(i, &p)| (p, i as u32))
-            .collect();
+    pub fn new(positions: &'a [V]) -> Self {
+        Self::build(positions, positions.len() <= COPY_LIMIT)
+    }
+
+    /// The tree, with the points copied in tree order or not.
+    fn build(positions: &'a [V], copy: bool) -> Self {
         let mut nodes = Vec::with_capacity(2 * positions.len() / LEAF + 1);
-        split(&mut items, 0, &mut nodes);
-        let (points, index) = items.into_iter().unzip();
+        let (points, index) = if copy {
+            let mut items: Vec<(V, u32)> = positions
+                .iter()
+                .enumerate()
+                .map(|(i, &p)| (p, i as u32))
+                .collect();
+            split(&mut items, &|t: &(V, u32)| t.0, 0, &mut nodes);
+            items.into_iter().unzip()
+        } else {
+            let mut index: Vec<u32> = (0..positions.len() as u32).collect();
+            split(&mut index, &|&j: &u32| positions[j as usize], 0, &mut nodes);
+            (Vec::new(), index)
+        };
         Self {
+            positions,
             points,
             index,
             nodes,
@@ -92,9 +112,25 @@ impl<V: Vector> KdTree<V> {
         }
     }
 
+    /// The points of `node`, from the copy or gathered into `buffer`.
+    #[inline]
+    fn run<'b>(&'b self, node: &Node<V>, buffer: &'b mut Vec<V>) -> &'b [V] {
+        if self.points.is_empty() {
+            buffer.clear();
+            buffer.extend(
+                self.index[node.start..node.end]
+                    .iter()
+                    .map(|&j| self.positions[j as usize]),
+            );
+            buffer
+        } else {
+            &self.points[node.start..node.end]
+        }
+    }
+
     /// The tree of `positions` carrying `weights` (one per point): node weights are summed
     /// leaves first, so that a whole node adds its weight in one step.
-    pub fn weighted(positions: &[V], weights: &[f64]) -> Self {
+    pub fn weighted(positions: &'a [V], weights: &[f64]) -> Self {
         let mut tree = Self::new(positions);
         tree.weights = tree.index.iter().map(|&j| weights[j as usize]).collect();
         for i in (0..tree.nodes.len()).rev() {
@@ -133,6 +169,7 @@ impl<V: Vector> KdTree<V> {
     /// for the shells up to `last`.
     fn shells(&self, c: V, bins: &Bins, last: usize, mut add: impl FnMut(usize, Hit<'_, V>)) {
         let outer = bins.squared[last];
+        let mut buffer = Vec::new();
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
             let node = &self.nodes[i];
@@ -146,7 +183,7 @@ impl<V: Vector> KdTree<V> {
             {
                 add(a, Hit::Node(node));
             } else if node.is_leaf() {
-                for (k, &p) in self.points[node.start..node.end].iter().enumerate() {
+                for (k, &p) in self.run(node, &mut buffer).iter().enumerate() {
                     let d2 = (p - c).length_squared();
                     if d2 <= outer
                         && let Some(b) = bins.of(d2)
@@ -170,6 +207,7 @@ impl<V: Vector> KdTree<V> {
         outer: f64,
         mut f: impl FnMut(usize, f64, f64),
     ) {
+        let mut buffer = Vec::new();
         let mut stack = vec![0usize];
         while let Some(i) = stack.pop() {
             let node = &self.nodes[i];
@@ -178,8 +216,8 @@ impl<V: Vector> KdTree<V> {
                 continue;
             }
             if node.is_leaf() {
-                for k in node.start..node.end {
-                    let d2 = (self.points[k] - c).length_squared();
+                for (k, &p) in (node.start..).zip(self.run(node, &mut buffer)) {
+                    let d2 = (p - c).length_squared();
                     if d2 > inner && d2 <= outer {
                         f(self.index[k] as usize, d2, self.weights[k]);
                     }
@@ -198,6 +236,7 @@ impl<V: Vector> KdTree<V> {
         // Whole node pairs by shell; point pairs by edge, cumulatively (d² ≤ edge²).
         let mut nodes = vec![0u64; last + 1];
         let mut within = PairTally::new(&bins.squared[..=last]);
+        let (mut run_a, mut run_b) = (Vec::new(), Vec::new());
         let mut stack = vec![(0usize, 0usize)];
         while let Some((i, j)) = stack.pop() {
             let (a, b) = (&self.nodes[i], &self.nodes[j]);
@@ -216,8 +255,8 @@ impl<V: Vector> KdTree<V> {
                 };
                 nodes[x] += n as u64;
             } else if a.is_leaf() && b.is_leaf() {
-                let others = &self.points[b.start..b.end];
-                for (k, &p) in self.points[a.start..a.end].iter().enumerate() {
+                let others = self.run(b, &mut run_b);
+                for (k, &p) in self.run(a, &mut run_a).iter().enumerate() {
                     within.add(p, if i == j { &others[k + 1..] } else { others });
                 }
             } else if i == j {
@@ -270,11 +309,17 @@ impl<'a> PairTally<'a> {
     }
 }
 
-/// Builds the subtree of `items` (which start at `offset` in the tree order) into `nodes`.
-fn split<V: Vector>(items: &mut [(V, u32)], offset: usize, nodes: &mut Vec<Node<V>>) {
+/// Builds the subtree of `items` (which start at `offset` in the tree order, `at` giving an
+/// item's position) into `nodes`.
+fn split<V: Vector, T>(
+    items: &mut [T],
+    at: &impl Fn(&T) -> V,
+    offset: usize,
+    nodes: &mut Vec<Node<V>>,
+) {
     let (lo, hi) = items.iter().fold(
         (V::splat(f64::INFINITY), V::splat(f64::NEG_INFINITY)),
-        |(l, h), &(p, _)| (l.min(p), h.max(p)),
+        |(l, h), t| (l.min(at(t)), h.max(at(t))),
     );
     let here = nodes.len();
     nodes.push(Node {
@@ -293,11 +338,11 @@ fn split<V: Vector>(items: &mut [(V, u32)], offset: usize, nodes: &mut Vec<Node<
         return;
     }
     let mid = items.len() / 2;
-    items.select_nth_unstable_by(mid, |x, y| x.0.get(axis).total_cmp(&y.0.get(axis)));
+    items.select_nth_unstable_by(mid, |x, y| at(x).get(axis).total_cmp(&at(y).get(axis)));
     let (left, right) = items.split_at_mut(mid);
-    split(left, offset, nodes);
+    split(left, at, offset, nodes);
     nodes[here].right = nodes.len();
-    split(right, offset + mid, nodes);
+    split(right, at, offset + mid, nodes);
 }
 
 #[cfg(test)]
@@ -338,11 +383,13 @@ mod tests {
         fn node_counts_equal_point_by_point_counts(
             raw in prop::collection::vec((any::<u8>(), any::<u8>(), any::<u8>()), 2..300),
             lattice in any::<bool>(),
+            copy in any::<bool>(),
             last in 0usize..7,
         ) {
             let points = scene(&raw, lattice);
             let b = bins();
-            let tree = KdTree::new(&points);
+            // Both ways of reading the points: copied in tree order, or through the index.
+            let tree = KdTree::build(&points, copy);
             let sq = &b.squared;
             for &c in points.iter().step_by(7) {
                 let mut got = vec![0u64; 7];

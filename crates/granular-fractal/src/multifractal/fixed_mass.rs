@@ -231,7 +231,7 @@ const SHELLS_PER_OCTAVE: f64 = 8.0;
 
 /// The ball around one centre, over the tree of the measure.
 struct Ball<'a, V> {
-    tree: &'a KdTree<V>,
+    tree: &'a KdTree<'a, V>,
     centre: usize,
     at: V,
     own: f64,
@@ -487,8 +487,8 @@ mod tests {
                     .filter(|&j| j != c && (points[j] - points[c]).length_squared() <= reach * reach)
                     .map(|j| weights[j])
                     .sum();
-                // Exact sums of multiples of 1/64: equal to the bit.
-                prop_assert_eq!(ball.mass_within(reach).to_bits(), inside.to_bits());
+                // Exact sums of multiples of 1/64: equal to the bit (an empty sum is −0).
+                prop_assert_eq!(ball.mass_within(reach).to_bits(), (inside + 0.0).to_bits());
             }
         }
     }
