@@ -104,19 +104,62 @@ pub fn gyration_radii<V: Vector>(positions: &[V]) -> Vec<f64> {
         .collect()
 }
 
-impl Estimator for Gyration {
-    fn method(&self) -> Method {
-        Method::Gyration
+impl Gyration {
+    /// The ensemble's R_g(N): R_g² of the first n points averaged over independent sets in
+    /// growth order (of equal size, the first one's geometry setting the cut-offs), then
+    /// measured and fitted as one set's R_g(n). Averaging the mean square before the fit
+    /// keeps one power law (⟨R_g²⟩ ~ N^{2/D} if every member's does) and fits every member
+    /// over one shared range; the fit's residuals then see only the ensemble's mean curve, so
+    /// its standard error is that of the ensemble, not of one set.
+    ///
+    /// ```
+    /// use granular_fractal::{Gyration, test_fractals};
+    /// let lines = [test_fractals::line::<glam::DVec2>(12)?, test_fractals::line(12)?];
+    /// let e = Gyration::default().ensemble(&lines)?;
+    /// assert!((e.dimension() - 1.0).abs() < 0.02, "{e}");
+    /// # Ok::<(), granular_fractal::FractalError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// Fewer than 2 sets, sets of different sizes, or any error of
+    /// [`Estimator::estimate`] on the mean curve.
+    pub fn ensemble<V: Vector, S: PointSet<V>>(
+        &self,
+        sets: &[S],
+    ) -> Result<Estimate, FractalError> {
+        let Some(first) = sets.first().filter(|_| sets.len() >= 2) else {
+            return Err(FractalError::EnsembleTooSmall { got: sets.len() });
+        };
+        let n = first.len();
+        if let Some(other) = sets.iter().find(|s| s.len() != n) {
+            return Err(granular_core::ParameterError::Inconsistent {
+                what: format!(
+                    "ensemble of growth orders of {n} and {} points: R_g(N) needs equal sizes",
+                    other.len()
+                ),
+            }
+            .into());
+        }
+        let geometry = self.scales.geometry(first)?;
+        let mut mean_square = vec![0.0; n];
+        for set in sets {
+            crate::geometry::validate(set)?;
+            for (m, r) in mean_square.iter_mut().zip(gyration_radii(set.positions())) {
+                *m += r * r / sets.len() as f64;
+            }
+        }
+        let rg: Vec<f64> = mean_square.into_iter().map(f64::sqrt).collect();
+        self.fit_radii(&geometry, &rg)
     }
 
-    fn estimate<V: Vector, S: PointSet<V> + ?Sized>(
+    /// Measures and fits the series R_g(n), n = 1 … N.
+    fn fit_radii<V: Vector>(
         &self,
-        set: &S,
+        geometry: &crate::geometry::SetGeometry<V>,
+        rg: &[f64],
     ) -> Result<Estimate, FractalError> {
         let method = Method::Gyration;
-        let geometry = self.scales.geometry(set)?;
-        let (lower, upper) = self.scales.resolve(method.name(), &geometry)?;
-        let rg = gyration_radii(set.positions());
+        let (lower, upper) = self.scales.resolve(method.name(), geometry)?;
         let n = rg.len();
         let first = rg.iter().position(|&r| r >= lower).unwrap_or(n);
         let mut points: Vec<ScalePoint> = Vec::new();
@@ -147,5 +190,19 @@ impl Estimator for Gyration {
             points,
         }
         .fit(self.fit, &[], 1.0)
+    }
+}
+
+impl Estimator for Gyration {
+    fn method(&self) -> Method {
+        Method::Gyration
+    }
+
+    fn estimate<V: Vector, S: PointSet<V> + ?Sized>(
+        &self,
+        set: &S,
+    ) -> Result<Estimate, FractalError> {
+        let geometry = self.scales.geometry(set)?;
+        self.fit_radii(&geometry, &gyration_radii(set.positions()))
     }
 }
