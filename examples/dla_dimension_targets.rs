@@ -23,7 +23,7 @@ use std::path::{Path, PathBuf};
 
 use clap::Parser;
 use granular::aggregation::{Growth, OffLattice, Space};
-use granular::core::{PointCloud, PointSet, Vector};
+use granular::core::{PointSet, Vector};
 use granular::fractal::{
     BoxCounting, Correlation, Estimate, Estimator, FractalError, Gyration, MassRadius, Sandbox,
 };
@@ -154,6 +154,8 @@ fn targets<V: Space>(cli: &Cli, target: f64, bar: f64, out: &Path) -> Result<(),
         }
     }
     std::fs::write(out.join("table.md"), &table).map_err(|e| e.to_string())?;
+    std::fs::write(out.join("local_slopes.md"), local_slopes(&columns))
+        .map_err(|e| e.to_string())?;
     report.line("output", out.display());
     report.print();
     Ok(())
@@ -220,8 +222,21 @@ fn summarise(
     );
 }
 
+/// A grown cluster's positions in growth order, the seed first: a radial set.
+struct Grown<V>(Vec<V>);
+
+impl<V: Vector> PointSet<V> for Grown<V> {
+    fn positions(&self) -> &[V] {
+        &self.0
+    }
+
+    fn growth_seed(&self) -> Option<usize> {
+        Some(0)
+    }
+}
+
 /// Member `k` of `model`, read from the cache if it holds it, else grown (and cached).
-fn cluster<V: Space>(model: &OffLattice<V>, k: u64, cli: &Cli) -> Result<PointCloud<V>, String> {
+fn cluster<V: Space>(model: &OffLattice<V>, k: u64, cli: &Cli) -> Result<Grown<V>, String> {
     let file = cli.cache.as_ref().map(|dir| {
         dir.join(format!(
             "dla_{}d_{}_{}_{k}.f64",
@@ -234,7 +249,7 @@ fn cluster<V: Space>(model: &OffLattice<V>, k: u64, cli: &Cli) -> Result<PointCl
         .as_deref()
         .and_then(|f| read_cached::<V>(f, cli.particles))
     {
-        return Ok(PointCloud::new(points));
+        return Ok(Grown(points));
     }
     let grown = model
         .grow_member(k, &mut |_| {})
@@ -243,7 +258,7 @@ fn cluster<V: Space>(model: &OffLattice<V>, k: u64, cli: &Cli) -> Result<PointCl
     if let Some(f) = file {
         write_cached(&f, &points).map_err(|e| format!("{}: {e}", f.display()))?;
     }
-    Ok(PointCloud::new(points))
+    Ok(Grown(points))
 }
 
 fn write_cached<V: Vector>(file: &Path, points: &[V]) -> std::io::Result<()> {
@@ -273,4 +288,20 @@ fn read_cached<V: Vector>(file: &Path, n: usize) -> Option<Vec<V>> {
             .map(|c| V::from_fn(|a| c[a]))
             .collect(),
     )
+}
+
+/// The local slopes of every estimator on the first cluster, with the fitted range marked.
+fn local_slopes(columns: &[Column]) -> String {
+    let mut text = String::from("Local slopes on cluster 0 (* fitted)\n");
+    for (column, name) in columns.iter().zip(METHODS) {
+        let _ = writeln!(text, "\n{name}");
+        if let Some(Ok(e)) = column.estimates.first() {
+            let fitted = e.fitted();
+            for (i, s) in e.local_slopes().iter().enumerate() {
+                let mark = if fitted.contains(&i) { "*" } else { " " };
+                let _ = writeln!(text, "{mark} {:>10.2} {:.4}", s.scale, s.dimension);
+            }
+        }
+    }
+    text
 }

@@ -197,6 +197,11 @@ impl<V: Vector> PointSet<V> for Cluster<V> {
     fn positions(&self) -> &[V] {
         &self.positions
     }
+
+    /// The seed, point 0, of a radial cluster; none on a substrate.
+    fn growth_seed(&self) -> Option<usize> {
+        matches!(self.geometry, Geometry::Radial).then_some(0)
+    }
 }
 
 #[cfg(test)]

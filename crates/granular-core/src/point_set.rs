@@ -12,6 +12,13 @@ pub trait PointSet<V: Vector> {
     fn radii(&self) -> Option<&[f64]> {
         None
     }
+    /// The index of the point a radially grown set grew from (the seed of a DLA or Eden
+    /// cluster), if the set is one. Such a set is measured about its seed: only its frozen
+    /// core, well inside the radius the growth has reached, has stopped changing, so
+    /// estimators that place centres take them there rather than over the bounding box.
+    fn growth_seed(&self) -> Option<usize> {
+        None
+    }
     /// Number of points.
     fn len(&self) -> usize {
         self.positions().len()

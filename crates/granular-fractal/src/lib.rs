@@ -48,6 +48,7 @@ pub mod estimate;
 pub mod estimator;
 pub mod fit;
 pub mod frame;
+pub mod frozen_core;
 pub mod geometry;
 pub mod gyration;
 pub mod mass_radius;

@@ -92,10 +92,25 @@ pub(crate) fn sample_centres<V: Vector>(
     count: usize,
     seed: u64,
 ) -> Result<Centres, FractalError> {
+    sample_centres_by(method, positions, bins, count, seed, |p| {
+        reach(geometry, p, &bins.edges)
+    })
+}
+
+/// Centres drawn uniformly from the points with a reach, `reach(p)` being the largest bin
+/// whose ball about `p` is allowed (`None`: the point is no centre).
+pub(crate) fn sample_centres_by<V: Vector>(
+    method: &'static str,
+    positions: &[V],
+    bins: &Bins,
+    count: usize,
+    seed: u64,
+    reach: impl Fn(V) -> Option<usize>,
+) -> Result<Centres, FractalError> {
     let mut candidates: Vec<(usize, usize)> = positions
         .iter()
         .enumerate()
-        .filter_map(|(i, &p)| reach(geometry, p, &bins.edges).map(|k| (i, k)))
+        .filter_map(|(i, &p)| reach(p).map(|k| (i, k)))
         .collect();
     let total = candidates.len();
     if total < MIN_CENTRES {

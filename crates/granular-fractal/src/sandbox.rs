@@ -7,6 +7,7 @@ use crate::estimate::{Curve, Estimate, Method, Relation, ScalePoint};
 use crate::estimator::{Estimator, common_setters, self_similar_setter};
 use crate::fit::FitRange;
 use crate::frame::GridFrame;
+use crate::frozen_core::FrozenCore;
 use crate::radial::{self, BatchSums, Bins};
 use crate::scales::Scales;
 
@@ -29,7 +30,26 @@ pub enum SandboxAverage {
 /// 3D Vicsek fractal 0.07 high, so the core is judged on the axis-aligned box.
 const CORE_FRAME: [GridFrame; 2] = [GridFrame::MinimalBox, GridFrame::Axes];
 
+/// Where the sandbox places its centres.
+#[derive(Debug, Clone, Copy, PartialEq)]
+enum Core {
+    /// About the set's growth seed if it has one ([`PointSet::growth_seed`]), else the box.
+    Auto,
+    /// Inside the box holding the points.
+    Box,
+    /// Inside the frozen core about point `seed`, of radius `fraction` of the cluster's.
+    Radial { seed: usize, fraction: f64 },
+}
+
 /// The sandbox method.
+///
+/// On a cluster grown from a seed (one whose [`PointSet::growth_seed`] names it, as a radial
+/// `granular_aggregation::Cluster` does, or after [`Sandbox::radial`]) the centres and balls
+/// stay instead inside its frozen core, the ball about the seed of half the cluster's radius
+/// R ([`crate::frozen_core`]): the centres are drawn from the points within R/4 of the seed
+/// and the radii run from the lower cut-off to R/8 (at most the upper cut-off), so every ball
+/// lies within 3R/8 of the seed and every centre reaches every radius. The growing tips near
+/// R, which hold less mass than the fractal would, are never reached.
 ///
 /// Up to `centres` centres are drawn uniformly from the points whose smallest ball stays
 /// inside the set's extent (all of them if there are fewer), and each centre is used up to
@@ -62,6 +82,7 @@ pub struct Sandbox {
     seed: u64,
     average: SandboxAverage,
     fit: FitRange,
+    core: Core,
 }
 
 impl Default for Sandbox {
@@ -74,6 +95,7 @@ impl Default for Sandbox {
             seed: 0,
             average: SandboxAverage::Arithmetic,
             fit: FitRange::default_auto(),
+            core: Core::Auto,
         }
     }
 }
@@ -115,6 +137,48 @@ impl Sandbox {
         self.average = average;
         self
     }
+
+    /// Places the centres in the frozen core about point `seed` (the set's first point for a
+    /// cluster in growth order), whatever the set says of its growth.
+    ///
+    /// ```
+    /// use granular_fractal::{Estimator, Sandbox, test_fractals};
+    /// let square = test_fractals::filled_square::<glam::DVec2>(8)?.grown_from_centre();
+    /// let e = Sandbox::default().radial(0).estimate(&square)?;
+    /// assert!((e.dimension() - 2.0).abs() < 0.02, "{e}");
+    /// # Ok::<(), granular_fractal::FractalError>(())
+    /// ```
+    #[must_use]
+    pub fn radial(mut self, seed: usize) -> Self {
+        self.core = Core::Radial {
+            seed,
+            fraction: crate::frozen_core::CORE_FRACTION,
+        };
+        self
+    }
+
+    /// Places the centres inside the set's bounding box even on a set grown from a seed.
+    #[must_use]
+    pub fn bounding_box(mut self) -> Self {
+        self.core = Core::Box;
+        self
+    }
+
+    /// The frozen core the centres are drawn from, if they are drawn from one.
+    fn frozen_core<V: Vector, S: PointSet<V> + ?Sized>(
+        &self,
+        set: &S,
+    ) -> Result<Option<FrozenCore<V>>, FractalError> {
+        let (seed, fraction) = match self.core {
+            Core::Box => return Ok(None),
+            Core::Radial { seed, fraction } => (seed, fraction),
+            Core::Auto => match set.growth_seed() {
+                Some(seed) => (seed, crate::frozen_core::CORE_FRACTION),
+                None => return Ok(None),
+            },
+        };
+        FrozenCore::of("sandbox", set.positions(), seed, fraction).map(Some)
+    }
 }
 
 impl Estimator for Sandbox {
@@ -128,21 +192,54 @@ impl Estimator for Sandbox {
     ) -> Result<Estimate, FractalError> {
         let method = Method::Sandbox;
         let geometry = self.scales.geometry(set)?;
-        let radii = self.scales.lengths(method.name(), &geometry)?;
-        let positions = set.positions();
-        let framed = CORE_FRAME[V::DIM - 2].frame(positions).positions(positions);
-        let geometry = geometry.in_frame(&framed, set.radii());
-        let positions: &[_] = &framed;
-        let largest = radii[radii.len() - 1];
+        let core = self.frozen_core(set)?;
+        let radii = match &core {
+            None => self.scales.lengths(method.name(), &geometry)?,
+            Some(core) => {
+                let (lower, upper) = self.scales.resolve(method.name(), &geometry)?;
+                let upper = upper.min(core.largest_radius());
+                if lower >= upper {
+                    return Err(FractalError::TooFewScales {
+                        method: method.name(),
+                        got: 0,
+                        lower,
+                        upper,
+                    });
+                }
+                crate::scales::geometric(lower, upper, self.scales.count())
+            }
+        };
         let bins = Bins::new(radii);
-        let centres = radial::sample_centres(
-            method.name(),
-            &geometry,
-            positions,
-            &bins,
-            self.centres,
-            self.seed,
-        )?;
+        let largest = bins.edges[bins.edges.len() - 1];
+        let framed;
+        let (geometry, positions, centres) = match core {
+            None => {
+                let positions = set.positions();
+                framed = CORE_FRAME[V::DIM - 2].frame(positions).positions(positions);
+                let geometry = geometry.in_frame(&framed, set.radii());
+                let centres = radial::sample_centres(
+                    method.name(),
+                    &geometry,
+                    &framed,
+                    &bins,
+                    self.centres,
+                    self.seed,
+                )?;
+                (geometry, &framed[..], centres)
+            }
+            Some(core) => {
+                let positions = set.positions();
+                let centres = radial::sample_centres_by(
+                    method.name(),
+                    positions,
+                    &bins,
+                    self.centres,
+                    self.seed,
+                    |p| core.reach(p, &bins.edges),
+                )?;
+                (geometry, positions, centres)
+            }
+        };
         let grid = radial::ball_grid(&geometry, positions, 0.5 * largest)?;
         let mut sums = BatchSums::new(bins.edges.len(), centres.index.len());
         radial::for_each_centre(positions, &grid, &centres, &bins, |b, hist| {

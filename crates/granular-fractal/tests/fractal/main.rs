@@ -4,6 +4,7 @@
 mod box_counts_and_fit_ranges;
 mod dla_cluster;
 mod exact_fractal_dimensions;
+mod frozen_core_sandbox;
 mod multifractal_spectra;
 mod point_set_files;
 mod rigid_motion_invariance;
