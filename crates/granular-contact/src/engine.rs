@@ -194,6 +194,23 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         &self.contacts
     }
 
+    /// The frictional contact problem of the last step in local form, u = W r + q, with the
+    /// step's impulses as its solution: W assembled from the contact graph and the bodies'
+    /// masses and inertias, q the free velocity (the impact law's shift included), μ per
+    /// contact, each contact in its frame (n, t₁[, t₂]) (docs/theory.md). Empty before the
+    /// first step.
+    ///
+    /// # Errors
+    /// A law with rolling resistance or cohesion, which the local form of FCLIB lacks.
+    pub fn local_problem(&self) -> Result<crate::LocalProblem, ContactError> {
+        crate::assembly::local_problem::<V, S, L>(
+            &self.contacts,
+            &self.inv_mass,
+            &self.inv_inertia,
+            self.time,
+        )
+    }
+
     /// The last step's report.
     #[must_use]
     pub fn last_step(&self) -> StepReport {

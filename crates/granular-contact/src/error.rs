@@ -107,6 +107,19 @@ pub enum ContactError {
     /// The scene uses something this engine does not model.
     #[error("not supported by contact dynamics: {0}")]
     Unsupported(&'static str),
+    /// A local problem whose sizes or values are inconsistent (naming the first).
+    #[error("invalid local problem: {0}")]
+    InvalidProblem(String),
+    /// An FCLIB file that cannot be written or read.
+    #[error("FCLIB file {file}, dataset {dataset}: {reason}")]
+    Fclib {
+        /// The file.
+        file: String,
+        /// The HDF5 dataset or group.
+        dataset: String,
+        /// What went wrong.
+        reason: String,
+    },
     /// Time would run backwards.
     #[error(transparent)]
     Backwards(#[from] BackwardsInTime),

@@ -28,6 +28,10 @@
 //!   penetration as a stopping criterion ([`Settings::penetration_tolerance`]), or a
 //!   frictionless projection of the positions that removes the overlaps an inexact solve
 //!   leaves ([`Settings::position_correction`], post-stabilisation; docs/theory.md).
+//! - The local problem of a step, u = W r + q with its Delassus operator W
+//!   ([`ContactDynamics::local_problem`], [`LocalProblem`]), solved again by the engine's
+//!   Gauss–Seidel ([`LocalProblem::solve`]); with the `fclib` feature, written and read in
+//!   the FCLIB HDF5 layout that Siconos and LMGC90 exchange (`export_fclib`, `import_fclib`).
 //! - Scenes: any walls of granular-scene (planes, boxes face by face, parry shapes), moving
 //!   or not; periodic axes; gravity. Lees–Edwards boundaries are not modelled (an error).
 //!
@@ -58,15 +62,20 @@
 //! # Ok::<(), Box<dyn std::error::Error>>(())
 //! ```
 
+mod assembly;
 pub mod contact;
 mod correction;
 pub mod engine;
 pub mod error;
+#[cfg(feature = "fclib")]
+pub mod fclib;
 pub mod graph;
 mod grid;
 mod jacobi;
 pub mod law;
 pub mod local;
+pub mod problem;
+mod problem_solve;
 pub mod report;
 pub mod settings;
 mod shift;
@@ -75,11 +84,15 @@ mod solver;
 pub use contact::{Contact, Partner};
 pub use engine::ContactDynamics;
 pub use error::ContactError;
+#[cfg(feature = "fclib")]
+pub use fclib::{export_fclib, import_fclib};
 pub use graph::{ContactState, Coulomb, CoulombCone, Local, Signorini};
 pub use law::{
     Cohesion, Cohesive, ContactLaw, Frictional, Frictionless, MaterialPair, PairwiseFrictional,
     Rolling,
 };
 pub use local::{Delassus, solve_local, solve_local_normal};
+pub use problem::{LocalProblem, ProblemInfo, Reactions, SparseMatrix};
+pub use problem_solve::LocalSolve;
 pub use report::{AdvanceReport, StepReport, Totals};
 pub use settings::{Settings, Solver};

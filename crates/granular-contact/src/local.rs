@@ -49,6 +49,13 @@ impl Delassus {
         }
     }
 
+    /// The block w_n n⊗n + w_t (I − n⊗n) of these compliances.
+    #[inline]
+    #[must_use]
+    pub(crate) fn from_compliances(normal: f64, tangent: f64) -> Self {
+        Self { normal, tangent }
+    }
+
     /// Normal compliance w_n.
     #[inline]
     #[must_use]

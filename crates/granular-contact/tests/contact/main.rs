@@ -7,9 +7,12 @@ mod box_corner;
 mod cohesion;
 mod detection;
 mod failed_steps;
+#[cfg(feature = "fclib")]
+mod fclib_files;
 mod graph_properties;
 mod hard_packings;
 mod incline;
+mod local_problem;
 mod materials;
 mod newtons_cradle;
 mod periodic_collision;
