@@ -2,9 +2,11 @@
 //! measure the same dense bed and the same pile.
 
 use granular::contact::{ContactDynamics, Frictional, Settings};
+use granular::core::glam::DVec3;
 use granular::core::rand::RngExt;
 use granular::core::{Spinning, rng};
 use granular::prelude::{DVec2, ParticleInit, Scene, SceneWall};
+use granular::scene::Engine as _;
 use granular::scene::generate::{self, LatticeKind};
 use granular::scene::wall::{AxisBox, ParryVector};
 use granular::soft::law::{
@@ -95,5 +97,46 @@ pub fn hexagonal_pile(
         scene,
         Frictional::constant(0.0, 0.5)?,
         settings,
+    )?)
+}
+
+/// One layer of `side`² spheres on the lattice of [`hexagonal_pile`], centres at z = 1 in a
+/// box of depth 2, with the same law, gravity and settings: the 3D problem of the same
+/// contact graph (with the front and back faces).
+///
+/// # Errors
+/// A tolerance the solver refuses.
+pub fn sphere_layer(
+    side: usize,
+    tolerance: f64,
+) -> Result<ContactDynamics<DVec3, Spinning, Frictional>, Box<dyn std::error::Error>> {
+    let disks = hexagonal_pile(side, tolerance)?;
+    let p = disks.scene().particles();
+    let inits = p
+        .positions()
+        .iter()
+        .zip(p.radii())
+        .map(|(x, &a)| ParticleInit::new(DVec3::new(x.x, x.y, 1.0), a));
+    let hi = disks
+        .scene()
+        .walls()
+        .first()
+        .and_then(|w| match &w.kind {
+            granular::scene::wall::WallKind::Box(b) => Some(b.hi()),
+            _ => None,
+        })
+        .ok_or("the pile has its box")?;
+    let scene = Scene::<DVec3, Spinning>::builder()
+        .gravity(DVec3::new(0.0, -1.0, 0.0))
+        .wall(SceneWall::new(AxisBox::new(
+            DVec3::ZERO,
+            DVec3::new(hi.x, hi.y, 2.0),
+        )?))
+        .particles(inits)
+        .build()?;
+    Ok(ContactDynamics::new(
+        scene,
+        Frictional::constant(0.0, 0.5)?,
+        *disks.settings(),
     )?)
 }
