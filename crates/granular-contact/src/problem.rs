@@ -20,7 +20,7 @@ pub struct SparseMatrix {
     pub m: usize,
     /// Columns.
     pub n: usize,
-    /// Column starts, n + 1 of them (p[0] = 0, p[n] = number of stored entries).
+    /// Column starts, n + 1 of them (`p[0] = 0`, `p[n]` the number of stored entries).
     pub p: Vec<usize>,
     /// Row of each stored entry.
     pub i: Vec<usize>,
