@@ -1,7 +1,7 @@
 //! Scenes shared by the criterion benches and the `speed_vs_error` report, so that both
 //! measure the same dense bed and the same pile.
 
-use granular::contact::{ContactDynamics, Frictional, Settings};
+use granular::contact::{ContactDynamics, NewtonCoulomb, Settings};
 use granular::core::glam::DVec3;
 use granular::core::rand::RngExt;
 use granular::core::{Spinning, rng};
@@ -69,7 +69,7 @@ pub fn bed_law(m: f64) -> Result<SoftFrictional<LinearSpringDashpot>, Box<dyn st
 pub fn hexagonal_pile(
     side: usize,
     tolerance: f64,
-) -> Result<ContactDynamics<DVec2, Spinning, Frictional>, Box<dyn std::error::Error>> {
+) -> Result<ContactDynamics<DVec2, Spinning, NewtonCoulomb>, Box<dyn std::error::Error>> {
     let mut r = rng::stream(7, 0);
     let spacing = 2.0;
     let row_height = spacing * 3f64.sqrt() / 2.0;
@@ -93,11 +93,7 @@ pub fn hexagonal_pile(
         .tolerance(tolerance)
         .max_iterations(2000)
         .accept_unconverged(true);
-    Ok(ContactDynamics::new(
-        scene,
-        Frictional::constant(0.0, 0.5)?,
-        settings,
-    )?)
+    Ok(ContactDynamics::builder(scene, NewtonCoulomb::constant(0.0, 0.5)?, settings).build()?)
 }
 
 /// One layer of `side`² spheres on the lattice of [`hexagonal_pile`], centres at z = 1 in a
@@ -109,7 +105,7 @@ pub fn hexagonal_pile(
 pub fn sphere_layer(
     side: usize,
     tolerance: f64,
-) -> Result<ContactDynamics<DVec3, Spinning, Frictional>, Box<dyn std::error::Error>> {
+) -> Result<ContactDynamics<DVec3, Spinning, NewtonCoulomb>, Box<dyn std::error::Error>> {
     let disks = hexagonal_pile(side, tolerance)?;
     let p = disks.scene().particles();
     let inits = p
@@ -134,9 +130,8 @@ pub fn sphere_layer(
         )?))
         .particles(inits)
         .build()?;
-    Ok(ContactDynamics::new(
-        scene,
-        Frictional::constant(0.0, 0.5)?,
-        *disks.settings(),
-    )?)
+    Ok(
+        ContactDynamics::builder(scene, NewtonCoulomb::constant(0.0, 0.5)?, *disks.settings())
+            .build()?,
+    )
 }

@@ -5,7 +5,7 @@
 use std::path::PathBuf;
 
 use granular_contact::{
-    ContactDynamics, ContactError, Frictional, LocalProblem, Reactions, Settings, export_fclib,
+    ContactDynamics, ContactError, LocalProblem, NewtonCoulomb, Reactions, Settings, export_fclib,
     import_fclib,
 };
 use granular_core::Spinning;
@@ -37,8 +37,10 @@ fn pile_problem<V: ParryVector>(n: usize) -> LocalProblem {
         }))
         .build()
         .unwrap();
-    let law = Frictional::constant(0.0, 0.4).unwrap();
-    let mut engine = ContactDynamics::new(scene, law, Settings::new(0.01)).unwrap();
+    let law = NewtonCoulomb::constant(0.0, 0.4).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, Settings::new(0.01))
+        .build()
+        .unwrap();
     for _ in 0..100 {
         engine.step().unwrap();
     }

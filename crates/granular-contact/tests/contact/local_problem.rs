@@ -15,7 +15,7 @@
 //! Scenes: 3–14 frictional disks or spheres of radii in [0.4, 0.8] in a box, gravity 10 along
 //! −y, e ∈ [0, 0.5], μ ∈ [0, 1], settled for 40 steps of h = 0.02.
 
-use granular_contact::{ContactDynamics, Frictional, LocalProblem, Partner, Settings};
+use granular_contact::{ContactDynamics, LocalProblem, NewtonCoulomb, Partner, Settings};
 use granular_core::glam::{DVec2, DVec3};
 use granular_core::rand::RngExt;
 use granular_core::{Spinning, rng};
@@ -73,7 +73,7 @@ impl Space for DVec3 {
 }
 
 /// A settled random pile and its engine, built with `settings`.
-fn settled<V: Space>(seed: u64, settings: Settings) -> ContactDynamics<V, Spinning, Frictional> {
+fn settled<V: Space>(seed: u64, settings: Settings) -> ContactDynamics<V, Spinning, NewtonCoulomb> {
     let mut r = rng::stream(seed, 7);
     let side = if V::DIM == 2 { 6.0 } else { 3.5 };
     let n = 3 + (r.random::<f64>() * 12.0) as usize;
@@ -95,8 +95,10 @@ fn settled<V: Space>(seed: u64, settings: Settings) -> ContactDynamics<V, Spinni
         .particles(placed.iter().map(|&(x, a)| ParticleInit::new(x, a)))
         .build()
         .unwrap();
-    let law = Frictional::constant(0.5 * r.random::<f64>(), r.random::<f64>()).unwrap();
-    let mut engine = ContactDynamics::new(scene, law, settings).unwrap();
+    let law = NewtonCoulomb::constant(0.5 * r.random::<f64>(), r.random::<f64>()).unwrap();
+    let mut engine = ContactDynamics::builder(scene, law, settings)
+        .build()
+        .unwrap();
     for _ in 0..40 {
         engine.step().unwrap();
     }
@@ -104,7 +106,7 @@ fn settled<V: Space>(seed: u64, settings: Settings) -> ContactDynamics<V, Spinni
 }
 
 /// H M⁻¹ Hᵀ, dense, from the engine's contacts and the scene's bodies.
-fn dense_delassus<V: Space>(engine: &ContactDynamics<V, Spinning, Frictional>) -> Vec<Vec<f64>> {
+fn dense_delassus<V: Space>(engine: &ContactDynamics<V, Spinning, NewtonCoulomb>) -> Vec<Vec<f64>> {
     let p = engine.scene().particles();
     let per_body = V::DIM + V::SPIN;
     let dofs = per_body * p.len();
