@@ -8,7 +8,7 @@
 //!
 //! Writes `speed_vs_error.md` (the tables) and `speed_vs_error.svg` (error against CPU time,
 //! one series per method) into `--out` (default `out/speed_vs_error`); with `--write-docs`
-//! also into the section between the `speed_vs_error` markers of docs/performance.md and
+//! also into the section between the `speed_vs_error` markers of docs/speed_vs_error.md and
 //! into docs/img/speed_vs_error.svg. `--only events,soft,contact,aggregation,fractal,cross`
 //! runs some of the sections. The scenes are those of the criterion benches and of the
 //! examples (`bouncing_ball_methods`, `dla_speed_error`), so the figures here replace their
@@ -77,7 +77,7 @@ type Section = fn(&mut Output) -> Result<(), String>;
 #[derive(Debug, Parser)]
 #[command(name = "speed_vs_error")]
 struct Cli {
-    /// Rewrite the speed-against-error section of docs/performance.md with the results
+    /// Rewrite the speed-against-error section of docs/speed_vs_error.md with the results
     #[arg(long)]
     write_docs: bool,
     /// Sections to run, comma-separated
@@ -135,7 +135,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     std::fs::write(out.join("speed_vs_error.svg"), &svg)?;
     if write_docs {
         let docs = docs_dir();
-        splice(&docs.join("performance.md"), &output.markdown)?;
+        splice(&docs.join("speed_vs_error.md"), &output.markdown)?;
         std::fs::create_dir_all(docs.join("img"))?;
         std::fs::write(docs.join("img").join("speed_vs_error.svg"), &svg)?;
     }
