@@ -5,7 +5,7 @@
 //! References (docs/references.md §5): 2D off-lattice DLA D = 1.71 ± 0.01 (Tolman & Meakin
 //! 1.715 ± 0.004), 3D ≈ 2.50, the square lattice 1.71 while small, Eden growth 2, the
 //! dielectric breakdown model from 2 (η = 0) through 1.7 (η = 1) towards 1 (η ≥ 4).
-//! Tolerances as asked by the issue; sizes chosen so that the standard error is at most a
+//! Tolerances are the required accuracy of each model; sizes chosen so that the standard error is at most a
 //! third of the tolerance.
 
 use crate::common;

@@ -80,7 +80,7 @@ fn integrator_is_exact_for_elastic_contact() {
 
 #[test]
 fn series_matches_hertz_kuwabara_kono_integration_at_small_dissipation() {
-    // Tolerances: 10⁻⁴ at small dissipation (the bar), 10⁻³ up to X_ACCURATE (the
+    // Tolerances: 10⁻⁴ at small dissipation (the required accuracy), 10⁻³ up to X_ACCURATE (the
     // crate's documented range), and the documented size of the failure beyond it.
     let v = 1.0;
     for (x, tol) in [

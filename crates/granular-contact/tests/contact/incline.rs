@@ -5,7 +5,7 @@
 //! slides with a = g (sin θ − μ cos θ) while friction spins it up at
 //! α = μ g cos θ/(q a). The contact problem of a single body on a plane is solved exactly by
 //! the local solver, so the measured acceleration must agree to roundoff; the test asks
-//! 1e-6 relative, as the issue does.
+//! 1e-6 relative.
 
 use granular_contact::{ContactDynamics, ContactState, NewtonCoulomb, Settings};
 use granular_core::glam::{DVec2, DVec3};

@@ -3,7 +3,7 @@
 //! References: volume exclusion is exact in contact dynamics (Moreau 1994, Jean 1999): the
 //! only overlap is the error of the solve, which the position projection removes
 //! (post-stabilisation, Cline & Pai 2003; docs/theory.md), so the penetration stays below
-//! the 10⁻⁶ radius the issue asks; the residual reaches the tolerance at every step; an
+//! a depth of 10⁻⁶ radii; the residual reaches the tolerance at every step; an
 //! inelastic (e = 0), frictional pile loses its kinetic energy and comes to rest (no energy
 //! source). The exact Moreau–Jean step with e = 0 is dissipative,
 //! ΔE = Σ r·u⁺ − ½ rᵀWr ≤ 0 (docs/theory.md), and a pair correction of the positions keeps

@@ -1,6 +1,6 @@
 //! A dimension is a property of the set, not of where it sits: random rotations and
 //! translations (up to 10^3 set sizes from the origin) must move the box-counting answer by
-//! less than 0.02 (issue 8). Box counting lays its grids in the frame of the set's minimal
+//! less than 0.02 (the required invariance). Box counting lays its grids in the frame of the set's minimal
 //! bounding box, which moves with the set; along the coordinate axes a rotated straight edge
 //! would add boundary boxes (docs/theory.md).
 
@@ -52,7 +52,7 @@ fn invariant<V: Vector>(
             );
             // The sandbox draws its centres by index, but which points lie in the core is
             // decided on the axis-aligned extent, so a moved set draws other centres and
-            // reaches: issue 8's bound applies to it as to box counting.
+            // reaches: the 0.02 bound applies to it as to box counting.
             assert!(
                 (s - base_sandbox).abs() < SHIFT,
                 "{}: sandbox {base_sandbox} moved to {s}",
@@ -97,7 +97,7 @@ fn a_turned_filled_square_still_fills_the_plane() {
 fn menger_sponge_and_filled_cube_under_rigid_motions() {
     // The covariance of both is isotropic, so their principal axes say nothing about their
     // orientation: the minimal box must be found from the many starts. The local search
-    // stops within 10⁻¹⁰ rad of a minimum, so issue 8's bound is the one asserted.
+    // stops within 10⁻¹⁰ rad of a minimum, so the 0.02 bound is the one asserted.
     let sponge = tf::menger_sponge(4).unwrap();
     for d in invariant(&sponge, 16, 2, SHIFT, false) {
         assert!(
@@ -160,7 +160,7 @@ fn the_coordinate_frame_sees_the_boundary_of_a_turned_square() {
 }
 
 /// Every estimator on a set translated 10^6 and 10^9 set sizes from the origin, and on a
-/// turned copy there, against the set at the origin: issue 8's bound of 0.02. At 10^9 the
+/// turned copy there, against the set at the origin: the bound of 0.02. At 10^9 the
 /// coordinates keep 2·10^−7 of the set size, 1/250 of the triangle's spacing at depth 10;
 /// the estimators work relative to the set's own corner, seed and centres.
 #[test]
