@@ -151,3 +151,20 @@ fn a_corrupted_soft_checkpoint_is_refused() {
         "{error}"
     );
 }
+
+/// The restored engine also continues as a run that never stopped at T: stopping at a time
+/// the steps land on changes nothing in the soft engine.
+#[test]
+fn a_restored_soft_engine_continues_the_uninterrupted_run() {
+    let t = 2e-3;
+    let mut straight = engine(7);
+    straight.advance_to(2.0 * t).unwrap();
+
+    let mut first = engine(7);
+    first.advance_to(t).unwrap();
+    let mut bytes = Vec::new();
+    first.checkpoint(&mut bytes).unwrap();
+    let mut resumed = Glass::restore(bytes.as_slice()).unwrap();
+    resumed.advance_to(2.0 * t).unwrap();
+    assert_same(&fingerprint(&resumed), &fingerprint(&straight));
+}
