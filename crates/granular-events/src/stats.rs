@@ -103,6 +103,9 @@ impl Stats {
     /// Adds the counts and sums of `other` (a later interval) to these.
     pub fn absorb(&mut self, other: &Self) {
         self.absorb_counts(other);
+        self.virial += other.virial;
+        self.dissipated += other.dissipated;
+        self.kinetic_integral += other.kinetic_integral;
         for (row, other_row) in self.virial_tensor.0.iter_mut().zip(&other.virial_tensor.0) {
             for (x, y) in row.iter_mut().zip(other_row) {
                 *x += y;
@@ -110,9 +113,9 @@ impl Stats {
         }
     }
 
-    /// [`absorb`](Self::absorb) without the virial tensor, which the engine adds to its
-    /// totals at each collision (so that an event, most of which are not collisions, pays
-    /// nothing for it).
+    /// [`absorb`](Self::absorb) of the counts only. The engine adds the sums to its totals
+    /// event by event, so that the totals do not depend on where calls stopped (a sum split
+    /// in two and added is not bitwise the unsplit sum).
     #[inline]
     pub(crate) fn absorb_counts(&mut self, other: &Self) {
         self.end = other.end;
@@ -122,9 +125,6 @@ impl Stats {
         self.crossings += other.crossings;
         self.stale += other.stale;
         self.grazes += other.grazes;
-        self.virial += other.virial;
-        self.dissipated += other.dissipated;
-        self.kinetic_integral += other.kinetic_integral;
         self.wall_seconds += other.wall_seconds;
     }
 }

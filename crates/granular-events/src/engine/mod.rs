@@ -676,6 +676,8 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EngineBui
             halted: None,
             drift_power: 0.0,
             drift_rate: 0.0,
+            energy_at: 0.0,
+            integral: 0.0,
             scene,
             laws,
             time: 0.0,
@@ -921,6 +923,13 @@ pub struct EventDriven<V: ParryVector, S: Spin, L, Q = TournamentTree> {
     /// between events) and Σ m g·a (its rate of change), for the exact ∫E_kin dt.
     drift_power: f64,
     drift_rate: f64,
+    /// The time of the last event, which the carried E_kin, its rates and [`Self::integral`]
+    /// refer to. A stop at a user time moves [`Self::time`] but not this: what feeds the
+    /// run is then the same as had it not stopped.
+    energy_at: f64,
+    /// ∫E_kin dt from the start to [`Self::energy_at`], summed event by event only (the
+    /// totals add the piece up to the current time when a call returns).
+    integral: f64,
     /// Internal index of each scene particle (the scene index of an internal particle is
     /// the label of its place in the agenda).
     rank: Vec<u32>,
@@ -1080,13 +1089,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
     /// for an immovable particle).
     #[inline]
     fn accel(&self, i: usize) -> V {
-        if self.pinned.get(i).is_some_and(|&p| p) {
-            return V::ZERO;
-        }
-        match self.resting.get(i) {
-            Some(&n) if n.length_squared() > 0.0 => self.gravity - n * self.gravity.dot(n),
-            _ => self.gravity,
-        }
+        acceleration(&self.pinned, &self.resting, self.gravity, i)
     }
 
     /// Brings particle `i` to the current time.
@@ -1478,22 +1481,26 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
             .set(i, best.first.time.min(self.agenda[i].cross_time));
     }
 
-    /// Advances all particles to the current time and copies them into the scene.
+    /// Copies every particle, as it is at the current time, into the scene. The delayed
+    /// states are read, not advanced: a stop leaves the run as it would have been without
+    /// it, bit for bit (advancing a state to the stop rounds differently from flying past).
     fn synchronise(&mut self) {
-        for i in 0..self.state.len() {
-            self.bring(i);
-        }
         let t = self.time;
         let bounds = *self.scene.boundaries();
+        let (pinned, resting, gravity) = (&self.pinned, &self.resting, self.gravity);
         let p = self.scene.particles_mut();
         let (pos, vel) = p.kinematics_mut();
-        for (s, a) in self.state.iter().zip(&self.agenda) {
-            let i = a.place.label;
-            let (x, v) = (&mut pos[i as usize], &mut vel[i as usize]);
-            *x = s.pos;
-            *v = s.vel;
+        for (k, (s, a)) in self.state.iter().zip(&self.agenda).enumerate() {
+            let i = a.place.label as usize;
+            // Bit comparison: a particle at the current time is copied as it is.
+            (pos[i], vel[i]) = if s.t.to_bits() == t.to_bits() {
+                (s.pos, s.vel)
+            } else {
+                let g = acceleration(pinned, resting, gravity, k);
+                s.at(t, g, self.has_gravity)
+            };
             // Through a sliding boundary the velocity changes with the position.
-            bounds.wrap(x, v, t);
+            bounds.wrap(&mut pos[i], &mut vel[i], t);
         }
         if S::ROTATES {
             let omegas = p.omegas_mut();
@@ -1614,15 +1621,11 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         if t > limit || t == f64::INFINITY {
             return Ok(None);
         }
-        self.run = Stats {
-            start: self.time,
-            end: t,
-            ..Stats::default()
-        };
+        self.open_run(t);
         self.kinetic_step(t);
         self.time = t;
         let kind = self.process(i);
-        self.totals.absorb_counts(&self.run);
+        self.close_run();
         if let Err(e) = &kind {
             self.halt(e);
         }
@@ -1641,13 +1644,13 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.halted = Some(e.clone());
     }
 
-    /// E_kin and its rate of change under gravity computed afresh from the states (they
-    /// are otherwise carried from event to event).
+    /// E_kin and its rate of change under gravity computed afresh from the states, at the
+    /// start (they are then carried from event to event, stops or not).
     fn resync_energy(&mut self) {
         let (mut kinetic, mut power, mut rate) = (0.0, 0.0, 0.0);
         for i in (0..self.state.len()).filter(|&i| self.inv_mass[i] > 0.0) {
             let a = self.accel(i);
-            let (_, v) = self.state[i].at(self.time, a, self.has_gravity);
+            let (_, v) = self.state[i].at(self.energy_at, a, self.has_gravity);
             let m = 1.0 / self.inv_mass[i];
             kinetic += 0.5 * m * v.length_squared();
             power += m * self.gravity.dot(v);
@@ -1659,6 +1662,19 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         } else {
             (0.0, 0.0)
         };
+    }
+}
+
+/// Acceleration of particle `i`: `gravity`, minus its normal part while the particle
+/// rests on a floor of normal `resting[i]`; none for an immovable particle.
+#[inline]
+fn acceleration<V: ParryVector>(pinned: &[bool], resting: &[V], gravity: V, i: usize) -> V {
+    if pinned.get(i).is_some_and(|&p| p) {
+        return V::ZERO;
+    }
+    match resting.get(i) {
+        Some(&n) if n.length_squared() > 0.0 => gravity - n * gravity.dot(n),
+        _ => gravity,
     }
 }
 
@@ -1696,25 +1712,16 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> Engine<V,
         }
         BackwardsInTime::check(self.time, t)?;
         let clock = Instant::now();
-        self.run = Stats {
-            start: self.time,
-            end: self.time,
-            ..Stats::default()
-        };
+        self.open_run(self.time);
         // Collisions add their virial tensor to the totals; the interval's is the change.
         let tensor_before = self.totals.virial_tensor;
         let result = self.run_until(t);
         if result.is_ok() {
-            self.kinetic_step(t);
             self.time = t;
         }
         self.synchronise();
-        if self.has_gravity {
-            self.resync_energy();
-        }
-        self.run.end = self.time;
         self.run.wall_seconds = clock.elapsed().as_secs_f64();
-        self.totals.absorb_counts(&self.run);
+        self.close_run();
         let rows = self.totals.virial_tensor.0.iter().zip(&tensor_before.0);
         for (out, (now, before)) in self.run.virial_tensor.0.iter_mut().zip(rows) {
             for (x, (a, b)) in out.iter_mut().zip(now.iter().zip(before)) {
@@ -1745,19 +1752,56 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         Ok(())
     }
 
-    /// Accumulates ∫E_kin dt up to `t`. Under gravity E_kin changes between events too:
-    /// dE_kin/dt = g·Σ m v = P and dP/dt = Σ m g·a = R are carried along, so that
-    /// E_kin(t₀ + s) = E_kin + P s + R s²/2 is integrated exactly.
+    /// Accumulates ∫E_kin dt up to the event at `t` and carries E_kin there. Under gravity
+    /// E_kin changes between events too: dE_kin/dt = g·Σ m v = P and dP/dt = Σ m g·a = R
+    /// are carried along, so that E_kin(t₀ + s) = E_kin + P s + R s²/2 is integrated
+    /// exactly.
     #[inline]
     fn kinetic_step(&mut self, t: f64) {
-        let s = t - self.time;
+        let s = t - self.energy_at;
+        let piece = self.kinetic_integral_over(s);
+        self.run.kinetic_integral += piece;
+        self.integral += piece;
         if self.has_gravity {
             let (p, r) = (self.drift_power, self.drift_rate);
-            self.run.kinetic_integral += s * (self.kinetic + s * (0.5 * p + s * r / 6.0));
             self.kinetic += s * (p + 0.5 * s * r);
             self.drift_power += s * r;
-        } else {
-            self.run.kinetic_integral += self.kinetic * s;
         }
+        self.energy_at = t;
+    }
+
+    /// ∫E_kin dt over the time `s` after the last event (no event in between).
+    #[inline]
+    fn kinetic_integral_over(&self, s: f64) -> f64 {
+        if self.has_gravity {
+            let (p, r) = (self.drift_power, self.drift_rate);
+            s * (self.kinetic + s * (0.5 * p + s * r / 6.0))
+        } else {
+            self.kinetic * s
+        }
+    }
+
+    /// Starts the statistics of a call that may run to `end`. Its ∫E_kin dt starts at the
+    /// current time, which may lie after the last event (a stop): the part from that event
+    /// to now, counted by the previous call, is taken off in advance, so that the events
+    /// add their pieces as they would without the stop.
+    fn open_run(&mut self, end: f64) {
+        self.run = Stats {
+            start: self.time,
+            end,
+            kinetic_integral: -self.kinetic_integral_over(self.time - self.energy_at),
+            ..Stats::default()
+        };
+    }
+
+    /// Ends the statistics of a call at the current time: the piece of ∫E_kin dt since the
+    /// last event is added to the interval and to the totals, without entering the sums the
+    /// events carry on.
+    fn close_run(&mut self) {
+        let tail = self.kinetic_integral_over(self.time - self.energy_at);
+        self.run.kinetic_integral += tail;
+        self.run.end = self.time;
+        self.totals.absorb_counts(&self.run);
+        self.totals.kinetic_integral = self.integral + tail;
     }
 }

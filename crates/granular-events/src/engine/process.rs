@@ -87,13 +87,15 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.omega[i] = bi.omega;
         self.omega[j] = bj.omega;
         self.kinetic += self.pair_energy(&bi, &bj) - ke_before;
-        self.run.virial += impulse.dot(dr);
+        let virial = impulse.dot(dr);
+        self.run.virial += virial;
+        self.totals.virial += virial;
         for a in 0..V::DIM {
             for b in 0..V::DIM {
                 self.totals.virial_tensor.0[a][b] += dr.get(a) * impulse.get(b);
             }
         }
-        self.run.dissipated += dissipated;
+        self.dissipate(dissipated);
         self.run.collisions += 1;
         self.since_renumbered += 1;
         self.count_collision(i);
@@ -172,7 +174,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         self.state[i].vel = bi.velocity;
         self.omega[i] = bi.omega;
         self.kinetic += self.pair_energy(&bi, &bw) - ke_before;
-        self.run.dissipated += dissipated;
+        self.dissipate(dissipated);
         self.run.wall_collisions += 1;
         self.count_collision(i);
         if !self.parted.is_empty() {
@@ -185,6 +187,14 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         }
         self.predict(i);
         Ok(())
+    }
+
+    /// Counts `energy` as dissipated, in the interval and in the totals at once: totals
+    /// summed call by call would depend on where the calls stopped.
+    #[inline]
+    fn dissipate(&mut self, energy: f64) {
+        self.run.dissipated += energy;
+        self.totals.dissipated += energy;
     }
 
     /// Translational kinetic energy of two bodies (walls have inverse mass 0).
@@ -358,7 +368,7 @@ impl<V: ParryVector, S: Spin, L: CollisionLaw<V, S>, Q: EventCalendar> EventDriv
         let after = v - n * v.dot(n);
         let change = 0.5 * (after.length_squared() - v.length_squared()) / self.inv_mass[i];
         self.kinetic += change;
-        self.run.dissipated -= change;
+        self.dissipate(-change);
         self.drift(i, after);
         self.state[i].vel = after;
     }

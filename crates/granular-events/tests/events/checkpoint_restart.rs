@@ -1,4 +1,4 @@
-//! Checkpoint and restart: a run to T and on to 2T, and a run to T saved to bytes, dropped,
+//! Checkpoint and restart: a run straight to 2T, and a run to T saved to bytes, dropped,
 //! restored and run on to 2T, agree bit for bit — particles, event counts, statistics and the events
 //! that come next (the restored calendar pops the same events in the same order).
 
@@ -125,10 +125,7 @@ fn straight_and_restarted<Q: EventCalendar + serde::Serialize + serde::de::Deser
     seed: u64,
 ) {
     let t = 0.75;
-    // The uninterrupted run stops at T too: advancing to T brings every particle to T, which
-    // rounds differently from flying past it, whatever a checkpoint does.
     let mut straight = engine::<Q>(seed);
-    straight.advance_to(t).unwrap();
     straight.advance_to(2.0 * t).unwrap();
 
     let mut first = engine::<Q>(seed);
@@ -155,6 +152,29 @@ fn a_restored_event_engine_continues_bit_for_bit() {
 #[test]
 fn a_restored_event_engine_with_the_heap_calendar_continues_bit_for_bit() {
     straight_and_restarted::<LazyHeap>(4);
+}
+
+/// Stops at user times (here 12, none on an event) show the scene without entering the run:
+/// the particles' delayed states, the carried energy and the totals are those of a run
+/// that never stopped.
+#[test]
+fn stops_at_user_times_leave_the_run_as_without_them() {
+    let mut straight = engine::<TournamentTree>(6);
+    straight.advance_to(1.5).unwrap();
+    let mut sampled = engine::<TournamentTree>(6);
+    let mut seen = 0.0;
+    sampled
+        .sample_at((1..=12).map(|k| 0.125 * f64::from(k)), |_, s| {
+            seen += s.kinetic_integral;
+            Ok::<(), granular_events::EventsError>(())
+        })
+        .unwrap();
+    // The intervals' ∫E dt add up to the total to the roundoff of regrouping a sum of
+    // positive terms: at most one ulp of the total per event.
+    let total = straight.totals().kinetic_integral;
+    let bound = straight.totals().events as f64 * f64::EPSILON * total;
+    assert!((seen - total).abs() <= bound, "{seen} against {total}");
+    assert_same(&fingerprint(&mut sampled), &fingerprint(&mut straight));
 }
 
 #[test]

@@ -141,12 +141,15 @@ fn diffusion_over_enskog(eta: f64, seed: u64) -> f64 {
 }
 
 /// At packing 0.10 the self-diffusion coefficient from the mean squared displacement
-/// against Enskog's D_E = D_0/g(σ), within 10 % (four gases averaged).
+/// against Enskog's D_E = D_0/g(σ): the mean of four gases within the band
+/// 1.0 ≤ D/D_E ≤ 1.2 that molecular dynamics finds at η ≈ 0.1–0.3 (Alder, Gass &
+/// Wainwright 1970).
 ///
-/// D lies above D_E, as molecular dynamics since Alder, Gass & Wainwright finds at this
-/// density: the second Sonine approximation adds 1.9 %, correlated (ring) collisions a few
-/// per cent more, and the periodic box of L = 22 σ removes ξ kT/(6π η_s L) ≈ 4 %
-/// (ξ = 2.837, η_s the Enskog viscosity). The spread between the four gases is about 1 %.
+/// D lies above D_E: the second Sonine approximation adds 1.9 %, correlated (ring)
+/// collisions several per cent more, and the periodic box of L = 22 σ removes
+/// ξ kT/(6π η_s L) ≈ 4 % (ξ = 2.837, η_s the Enskog viscosity). One gas scatters by about
+/// 3 % about the mean of many (twelve gases: 1.101 ± 0.008), so the mean of four lies
+/// within ±0.05 of it at three standard errors, well inside the band.
 #[test]
 fn self_diffusion_against_enskog_at_packing_010() {
     let ratios: Vec<f64> = [31, 32, 33, 34]
@@ -155,5 +158,5 @@ fn self_diffusion_against_enskog_at_packing_010() {
         .collect();
     let mean = ratios.iter().sum::<f64>() / ratios.len() as f64;
     eprintln!("D/D_E = {ratios:.4?}, mean {mean:.4}");
-    assert!((mean - 1.0).abs() < 0.10);
+    assert!((1.0..=1.2).contains(&mean), "D/D_E = {mean}");
 }
