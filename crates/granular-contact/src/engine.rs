@@ -50,7 +50,14 @@ pub struct ContactDynamics<V: ParryVector, S: Spin, L> {
     settings: Settings,
     alert: f64,
     overlap_tolerance: f64,
+    /// The time reported: the end of the last `advance_to` or step.
     time: f64,
+    /// The step grid: steps end at `origin + k h`, k counted from `origin` (the start, the
+    /// end of a shortened step, or a change of h), not at a time summed step by step, so a
+    /// stop on the grid leaves the steps after it as they would have been.
+    origin: f64,
+    /// Whole steps since [`Self::origin`].
+    steps_since: u64,
     inv_mass: Vec<f64>,
     inv_inertia: Vec<S::InvInertia>,
     contacts: Vec<Contact<V>>,
@@ -97,6 +104,8 @@ struct Saved<V: Vector, S: Spin> {
     warm_step: f64,
     rng: Option<Xoshiro256PlusPlus>,
     time: f64,
+    origin: f64,
+    steps_since: u64,
     last: StepReport,
     totals: Totals,
     wall_forces: Vec<V>,
@@ -153,6 +162,8 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             alert,
             overlap_tolerance,
             time: 0.0,
+            origin: 0.0,
+            steps_since: 0,
             inv_mass,
             inv_inertia,
             contacts: Vec::new(),
@@ -196,6 +207,10 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.alert = settings.alert_distance.unwrap_or(0.1 * a_min);
         self.overlap_tolerance = settings.overlap_tolerance.unwrap_or(1e-9 * a_min);
         self.rng = settings.shuffle.map(|seed| rng::stream(seed, 0));
+        if settings.step.to_bits() != self.settings.step.to_bits() {
+            // A new step length starts a new grid where the old one stands.
+            (self.origin, self.steps_since) = (self.clock(), 0);
+        }
         self.settings = settings;
         Ok(())
     }
@@ -268,12 +283,25 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.scene
     }
 
-    /// Advances by one step of length `h` (the settings' step, or shorter to end exactly on a
-    /// requested time). Everything is computed into the trial buffers; the engine's state
-    /// changes only once the step has succeeded, so an error leaves it as it was.
-    fn step_by(&mut self, h: f64) -> Result<StepReport, ContactError> {
+    /// Where the step grid stands: the end of the last step.
+    fn clock(&self) -> f64 {
+        self.origin + self.steps_since as f64 * self.settings.step
+    }
+
+    /// Advances by one step: a whole step h onto the next time of the grid (`to` = `None`),
+    /// or a shorter one ending exactly at `to`. Everything is computed into the trial
+    /// buffers; the engine's state changes only once the step has succeeded, so an error
+    /// leaves it as it was.
+    fn step_by(&mut self, to: Option<f64>) -> Result<StepReport, ContactError> {
         let theta = self.settings.theta;
-        let (t0, t1) = (self.time, self.time + h);
+        let t0 = self.clock();
+        let (h, t1) = match to {
+            None => {
+                let h = self.settings.step;
+                (h, self.origin + (self.steps_since + 1) as f64 * h)
+            }
+            Some(t) => (t - t0, t),
+        };
         let alert = self.alert.max(2.5 * self.fastest_closing(h) * h);
         let Trial {
             contacts,
@@ -403,6 +431,10 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         }
         check_finite::<V, S>(position, velocity, omega)?;
         self.commit(h, t1, rng, report);
+        (self.origin, self.steps_since) = match to {
+            None => (self.origin, self.steps_since + 1),
+            Some(t) => (t, 0),
+        };
         Ok(report)
     }
 
@@ -464,7 +496,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
     /// Non-convergence when the settings make it an error, a diverging solve, or a state
     /// that became non-finite.
     pub fn step(&mut self) -> Result<StepReport, ContactError> {
-        self.step_by(self.settings.step)
+        self.step_by(None)
     }
 }
 
@@ -480,23 +512,28 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> Engine<V, S> for ContactDynamics
         self.time
     }
 
-    /// Takes steps of h, the last one shortened to end exactly at `t`. On an error the engine
-    /// is as it was before the call, the steps already taken undone.
+    /// Takes whole steps of h on the grid of step times, and a last shortened one to end
+    /// exactly at `t` unless `t` lies within 10⁻⁹ h of the grid (a step of h(1 − ε) would
+    /// rescale the warm start and move the grid: a stop on the grid is invisible to the
+    /// run). On an error the engine is as it was before the call, the steps already taken
+    /// undone.
     fn advance_to(&mut self, t: f64) -> Result<AdvanceReport, ContactError> {
         BackwardsInTime::check(self.time, t)?;
         let h = self.settings.step;
         let mut report = AdvanceReport::default();
         // Only a call of several steps has steps to undo (one step undoes itself).
-        let saved = (t - self.time > h * (1.0 + 1e-9)).then(|| self.save());
-        // A remainder below 10⁻⁹ h is roundoff of the step count, not a step.
-        while t - self.time > 1e-9 * h {
-            let remaining = t - self.time;
-            let step = if remaining < h * (1.0 + 1e-9) {
-                remaining
+        let saved = (t - self.clock() > h * (1.0 + 1e-9)).then(|| self.save());
+        loop {
+            let next = self.origin + (self.steps_since + 1) as f64 * h;
+            let to = if next <= t + 1e-9 * h {
+                None
+            } else if t - self.clock() > 1e-9 * h {
+                Some(t)
             } else {
-                h
+                // A remainder below 10⁻⁹ h is roundoff of the step count, not a step.
+                break;
             };
-            match self.step_by(step) {
+            match self.step_by(to) {
                 Ok(r) => report.add(r),
                 Err(e) => {
                     if let Some(saved) = saved {
@@ -506,6 +543,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> Engine<V, S> for ContactDynamics
                 }
             }
         }
+        self.time = t;
         Ok(report)
     }
 }
@@ -522,6 +560,8 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             warm_step: self.warm_step,
             rng: self.rng.clone(),
             time: self.time,
+            origin: self.origin,
+            steps_since: self.steps_since,
             last: self.last,
             totals: self.totals,
             wall_forces: self.wall_forces.clone(),
@@ -539,6 +579,7 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
         self.warm_step = saved.warm_step;
         self.rng = saved.rng;
         self.time = saved.time;
+        (self.origin, self.steps_since) = (saved.origin, saved.steps_since);
         self.last = saved.last;
         self.totals = saved.totals;
         self.wall_forces = saved.wall_forces;

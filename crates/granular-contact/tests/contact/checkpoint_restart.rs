@@ -1,4 +1,4 @@
-//! Checkpoint and restart: a run to T and on to 2T, and a run to T saved to bytes, dropped,
+//! Checkpoint and restart: a run straight to 2T, and a run to T saved to bytes, dropped,
 //! restored and run on to 2T, agree bit for bit: particles, contacts and their impulses
 //! (the warm start), wall forces, the last step's report and the totals.
 
@@ -94,7 +94,6 @@ fn assert_same(resumed: &[(&str, Vec<u64>)], straight: &[(&str, Vec<u64>)]) {
 fn a_restored_contact_engine_continues_bit_for_bit() {
     let t = 4.0;
     let mut straight = engine(11);
-    straight.advance_to(t).unwrap();
     straight.advance_to(2.0 * t).unwrap();
 
     let mut first = engine(11);
@@ -111,6 +110,26 @@ fn a_restored_contact_engine_continues_bit_for_bit() {
         "the pile should hold closed contacts: {last:?}"
     );
     assert_same(&fingerprint(&resumed), &fingerprint(&straight));
+}
+
+/// Stops on the step grid (here 7, at times that t += h would miss by ulps) leave the run
+/// as it would have been without them: whole steps of h, times k h from the start.
+#[test]
+fn stops_on_the_step_grid_leave_the_run_as_without_them() {
+    let mut straight = engine(13);
+    straight.advance_to(2.1).unwrap();
+    let mut stopped = engine(13);
+    for k in 1..=7 {
+        stopped.advance_to(0.3 * f64::from(k)).unwrap();
+    }
+    let last = 0.3_f64 * 7.0;
+    assert_eq!(
+        stopped.time().to_bits(),
+        last.to_bits(),
+        "the time asked for"
+    );
+    assert_eq!(stopped.totals().steps, 210, "whole steps only");
+    assert_same(&fingerprint(&stopped), &fingerprint(&straight));
 }
 
 #[test]
