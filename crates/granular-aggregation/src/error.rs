@@ -37,6 +37,13 @@ pub enum AggregationError {
         /// What did not converge, with the residual reached and the one asked for.
         what: String,
     },
+    /// A paused growth that this model cannot continue (another model's, or already past
+    /// the count asked for).
+    #[error("cannot resume: {what}")]
+    Resume {
+        /// What does not match, with the values.
+        what: String,
+    },
     /// The cluster outgrew what the grids or the index types can address.
     #[error("cluster too large: {what}")]
     TooLarge {

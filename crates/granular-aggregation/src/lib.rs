@@ -61,6 +61,7 @@ pub mod launch;
 pub mod lune;
 pub mod near;
 pub mod off_lattice;
+mod paused;
 pub mod progress;
 pub mod space;
 
@@ -71,6 +72,7 @@ pub use error::AggregationError;
 pub use lattice::LatticeDla;
 pub use launch::Launch;
 pub use off_lattice::{OffLattice, StepRule};
+pub use paused::PausedGrowth;
 pub use progress::Progress;
 pub use space::Space;
 

@@ -26,6 +26,7 @@ use crate::error::{AggregationError, finite_origin, particle_count, sticking_pro
 use crate::grid::sparse::{Pool, TILE_SHIFT, Tiles, wrap};
 use crate::grid::{Domain, EMPTY, Metric, Pyramid, RESERVE};
 use crate::launch::Launch;
+use crate::paused::PausedGrowth;
 use crate::progress::{Progress, Reporter};
 use crate::space::Space;
 
@@ -175,13 +176,90 @@ impl<V: Space> Growth<V> for LatticeDla<V> {
         member: u64,
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<Cluster<V>, AggregationError> {
-        let mut rng = rng::stream(self.seed, member);
+        let grown = self.advance(member, None, self.sites, progress)?;
+        Ok(self.cluster(grown))
+    }
+}
+
+impl<V: Space> LatticeDla<V> {
+    /// Grows ensemble member `member` until it holds `sites` sites (at most the model's
+    /// count) and pauses there: [`LatticeDla::resume`] continues the growth to the same
+    /// cluster, bit for bit, as [`Growth::grow_member`] grows without pausing.
+    ///
+    /// # Errors
+    /// [`AggregationError::Resume`] if `sites` exceeds the model's count, else as
+    /// [`Growth::grow_member`].
+    pub fn grow_until(
+        &self,
+        member: u64,
+        sites: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V::Lattice>, AggregationError> {
+        self.advance(member, None, sites, progress)
+    }
+
+    /// Continues `paused` until it holds `sites` sites and pauses again.
+    ///
+    /// # Errors
+    /// [`AggregationError::Resume`] if `paused` already holds more, or `sites` exceeds the
+    /// model's count; else as [`Growth::grow_member`].
+    pub fn resume_until(
+        &self,
+        paused: &PausedGrowth<V::Lattice>,
+        sites: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V::Lattice>, AggregationError> {
+        if paused.len() > sites {
+            return Err(AggregationError::Resume {
+                what: format!(
+                    "the paused growth holds {} sites, more than the {sites} asked for",
+                    paused.len()
+                ),
+            });
+        }
+        self.advance(paused.member, Some(paused), sites, progress)
+    }
+
+    /// Continues `paused` to the model's site count: the cluster the growth without a
+    /// pause grows, bit for bit (the model must be the one that paused it, its site count
+    /// aside).
+    ///
+    /// # Errors
+    /// As [`LatticeDla::resume_until`].
+    pub fn resume(
+        &self,
+        paused: &PausedGrowth<V::Lattice>,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<Cluster<V>, AggregationError> {
+        let grown = self.resume_until(paused, self.sites, progress)?;
+        Ok(self.cluster(grown))
+    }
+
+    /// Grows member `member` (afresh, or on from `from`) until it holds `until` sites.
+    fn advance(
+        &self,
+        member: u64,
+        from: Option<&PausedGrowth<V::Lattice>>,
+        until: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V::Lattice>, AggregationError> {
+        if until > self.sites {
+            return Err(AggregationError::Resume {
+                what: format!("{until} sites asked for, beyond the model's {}", self.sites),
+            });
+        }
+        let (mut rng, seconds) = match from {
+            Some(paused) => (paused.rng.clone(), paused.stats.seconds),
+            None => (rng::stream(self.seed, member), 0.0),
+        };
         let mut reporter = Reporter::new(self.progress_every, self.sites, progress);
         let mut engine = SiteEngine::<V>::new(self)?;
-        if self.substrate.is_none() {
-            engine.occupy(V::Lattice::ZERO, NO_PARENT)?;
+        match from {
+            Some(paused) => engine.replay(paused)?,
+            None if self.substrate.is_none() => engine.occupy(V::Lattice::ZERO, NO_PARENT)?,
+            None => {}
         }
-        while engine.sites.len() < self.sites {
+        while engine.sites.len() < until {
             if let Some((site, parent)) = engine.walk(&mut rng) {
                 engine.occupy(site, parent)?;
                 let extent = engine.extent;
@@ -190,20 +268,40 @@ impl<V: Space> Growth<V> for LatticeDla<V> {
         }
         let mut stats = engine.stats;
         stats.memory_bytes = engine.bytes();
-        stats.seconds = reporter.elapsed();
-        let positions = engine.sites.iter().map(|&s| V::from_lattice(s)).collect();
+        stats.seconds = seconds + reporter.elapsed();
+        // In the table's order: lookups alone read it, so the order does not matter.
+        let hits = engine.hits.iter().map(|(&s, &k)| (s, k)).collect();
+        Ok(PausedGrowth {
+            member,
+            positions: engine.sites,
+            parents: engine.parents,
+            stats,
+            rng,
+            hint: engine.hint,
+            hits,
+            hits_capacity: engine.hits.capacity(),
+        })
+    }
+
+    /// The cluster of a finished growth.
+    fn cluster(&self, grown: PausedGrowth<V::Lattice>) -> Cluster<V> {
+        let positions = grown
+            .positions
+            .iter()
+            .map(|&s| V::from_lattice(s))
+            .collect();
         let geometry = match self.substrate {
             None => Geometry::Radial,
             Some(w) => Geometry::Substrate { width: w as f64 },
         };
-        Ok(Cluster::from_relative(
+        Cluster::from_relative(
             positions,
-            engine.parents,
+            grown.parents,
             0.5,
             self.origin,
             geometry,
-            stats,
-        ))
+            grown.stats,
+        )
     }
 }
 
@@ -352,6 +450,20 @@ impl<V: Space> SiteEngine<V> {
     }
 
     /// Occupies site `s`, touching `parent`.
+    /// Rebuilds the state of a paused growth: its sites occupied again in growth order
+    /// (which rebuilds the grids, maps and pyramid as they grew), its hits, counts and the
+    /// pyramid's hint.
+    fn replay(&mut self, paused: &PausedGrowth<V::Lattice>) -> Result<(), AggregationError> {
+        for (&s, &parent) in paused.positions.iter().zip(&paused.parents) {
+            self.occupy(s, parent)?;
+        }
+        self.hits = HashMap::with_capacity(paused.hits_capacity);
+        self.hits.extend(paused.hits.iter().copied());
+        self.stats = paused.stats;
+        self.hint = paused.hint;
+        Ok(())
+    }
+
     fn occupy(&mut self, s: V::Lattice, parent: u32) -> Result<(), AggregationError> {
         let s = self.wrap(s);
         let extent = match self.width {

@@ -16,6 +16,7 @@ use crate::grid::tiles::{MAP_UNITS, map_clip, map_radius};
 use crate::grid::{ContactGrid, Domain, EMPTY, Located, Metric, Pyramid, RESERVE};
 use crate::launch::{Far, Geometry};
 use crate::near::{Near, NearOutcome, NearRule, Obstacle};
+use crate::paused::PausedGrowth;
 use crate::progress::Reporter;
 use crate::space::Space;
 
@@ -449,5 +450,25 @@ impl<V: Space, G: Geometry<V>, N: NearRule<V>> Engine<V, G, N> {
     /// Places the seed at the origin.
     pub fn seed(&mut self) -> Result<(), AggregationError> {
         self.attach(V::ZERO, NO_PARENT)
+    }
+
+    /// Rebuilds the state of a paused growth: its particles attached again in growth order
+    /// (which rebuilds the grids and the launch geometry exactly as they grew), its counts
+    /// and the pyramid's hint.
+    ///
+    /// # Errors
+    /// As [`Self::attach`].
+    pub fn replay(&mut self, paused: &PausedGrowth<V>) -> Result<(), AggregationError> {
+        for (&p, &parent) in paused.positions.iter().zip(&paused.parents) {
+            self.attach(p, parent)?;
+        }
+        self.stats = paused.stats;
+        self.hint = paused.hint;
+        Ok(())
+    }
+
+    /// The pyramid's hint, which a paused growth keeps.
+    pub fn hint(&self) -> usize {
+        self.hint
     }
 }

@@ -6,13 +6,16 @@ mod probe;
 use granular_core::{ParameterError, params, rng};
 
 use crate::Growth;
+use crate::cluster::GrowthStats;
 use crate::cluster::{Cluster, Geometry as ClusterGeometry};
 use crate::error::{AggregationError, finite_origin, particle_count, sticking_probability};
 use crate::grid::Domain;
-use crate::launch::{Launch, Radial, Substrate};
+use crate::launch::{Geometry as LaunchGeometry, Launch, Radial, Substrate};
 use crate::near::{ExactRule, MinimumStep, NearRule};
+use crate::paused::PausedGrowth;
 use crate::progress::{Progress, Reporter};
 use crate::space::Space;
+use granular_core::rng::Xoshiro256PlusPlus;
 
 use engine::{Engine, Settings};
 
@@ -259,14 +262,37 @@ impl<V: Space> OffLattice<V> {
         member: u64,
         progress: &mut dyn FnMut(&Progress),
     ) -> Result<Cluster<V>, AggregationError> {
+        let (grown, geometry) = self.advance(rule, member, None, self.particles, progress)?;
+        Ok(Cluster::from_relative(
+            grown.positions,
+            grown.parents,
+            self.radius,
+            self.origin,
+            geometry,
+            grown.stats,
+        ))
+    }
+
+    /// Grows member `member` (afresh, or on from `from`) until it holds `until` particles.
+    fn advance<N: NearRule<V>>(
+        &self,
+        rule: N,
+        member: u64,
+        from: Option<&PausedGrowth<V>>,
+        until: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<(PausedGrowth<V>, ClusterGeometry), AggregationError> {
         let contact = 2.0 * self.radius;
         let settings = self.settings();
-        let mut rng = rng::stream(self.seed, member);
+        let (mut rng, seconds) = match from {
+            Some(paused) => (paused.rng.clone(), paused.stats.seconds),
+            None => (rng::stream(self.seed, member), 0.0),
+        };
         let mut reporter = Reporter::new(self.progress_every, self.particles, progress);
         let h = self.fine_cell();
-        let (positions, parents, mut stats, geometry) = match self.substrate {
+        let (grown, geometry) = match self.substrate {
             None => {
-                let mut engine = Engine::new(
+                let engine = Engine::new(
                     settings,
                     rule,
                     Radial::new(contact, self.kill()),
@@ -274,19 +300,15 @@ impl<V: Space> OffLattice<V> {
                     self.particles,
                     false,
                 );
-                engine.seed()?;
-                engine.run(self.particles, &mut rng, &mut reporter)?;
-                let bytes = engine.bytes();
-                let (p, q, mut s) = engine.finish();
-                s.memory_bytes = bytes;
-                (p, q, s, ClusterGeometry::Radial)
+                let grown = drive(engine, from, true, until, &mut rng, &mut reporter)?;
+                (grown, ClusterGeometry::Radial)
             }
             Some(width) => {
                 let (lateral, levels, side) = substrate_cells(width, h);
                 let domain = Domain::substrate(side, lateral, levels);
                 // Refused before anything is allocated.
                 domain.fits()?;
-                let mut engine = Engine::new(
+                let engine = Engine::new(
                     settings,
                     rule,
                     Substrate::new(contact, width),
@@ -294,22 +316,124 @@ impl<V: Space> OffLattice<V> {
                     self.particles,
                     true,
                 );
-                engine.run(self.particles, &mut rng, &mut reporter)?;
-                let bytes = engine.bytes();
-                let (p, q, mut s) = engine.finish();
-                s.memory_bytes = bytes;
-                (p, q, s, ClusterGeometry::Substrate { width })
+                let grown = drive(engine, from, false, until, &mut rng, &mut reporter)?;
+                (grown, ClusterGeometry::Substrate { width })
             }
         };
-        stats.seconds = reporter.elapsed();
-        Ok(Cluster::from_relative(
+        let (positions, parents, mut stats, hint) = grown;
+        stats.seconds = seconds + reporter.elapsed();
+        let paused = PausedGrowth {
+            member,
             positions,
             parents,
+            stats,
+            rng,
+            hint,
+            hits: Vec::new(),
+            hits_capacity: 0,
+        };
+        Ok((paused, geometry))
+    }
+}
+
+impl<V: Space> OffLattice<V> {
+    /// Grows ensemble member `member` until it holds `particles` particles (at most the
+    /// model's count) and pauses there: [`OffLattice::resume`] continues the growth to the
+    /// same cluster, bit for bit, as [`Growth::grow_member`] grows without pausing.
+    ///
+    /// ```
+    /// use glam::DVec2;
+    /// use granular_aggregation::{Growth, OffLattice};
+    ///
+    /// let model = OffLattice::<DVec2>::new(300, 0.5)?.seed(7);
+    /// let paused = model.grow_until(0, 120, &mut |_| {})?;
+    /// let resumed = model.resume(&paused, &mut |_| {})?;
+    /// assert_eq!(resumed.positions(), model.grow()?.positions());
+    /// # Ok::<(), granular_aggregation::AggregationError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// [`AggregationError::Resume`] if `particles` exceeds the model's count, else as
+    /// [`Growth::grow_member`].
+    pub fn grow_until(
+        &self,
+        member: u64,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V>, AggregationError> {
+        self.pause_at(member, None, particles, progress)
+    }
+
+    /// Continues `paused` until it holds `particles` particles and pauses again.
+    ///
+    /// # Errors
+    /// [`AggregationError::Resume`] if `paused` already holds more, or `particles` exceeds
+    /// the model's count; else as [`Growth::grow_member`].
+    pub fn resume_until(
+        &self,
+        paused: &PausedGrowth<V>,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V>, AggregationError> {
+        if paused.len() > particles {
+            return Err(AggregationError::Resume {
+                what: format!(
+                    "the paused growth holds {} particles, more than the {particles} asked for",
+                    paused.len()
+                ),
+            });
+        }
+        self.pause_at(paused.member, Some(paused), particles, progress)
+    }
+
+    /// Continues `paused` to the model's particle count: the cluster the growth without a
+    /// pause grows, bit for bit (the model must be the one that paused it, its particle
+    /// count aside).
+    ///
+    /// # Errors
+    /// As [`OffLattice::resume_until`].
+    pub fn resume(
+        &self,
+        paused: &PausedGrowth<V>,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<Cluster<V>, AggregationError> {
+        let grown = self.resume_until(paused, self.particles, progress)?;
+        let geometry = match self.substrate {
+            None => ClusterGeometry::Radial,
+            Some(width) => ClusterGeometry::Substrate { width },
+        };
+        Ok(Cluster::from_relative(
+            grown.positions,
+            grown.parents,
             self.radius,
             self.origin,
             geometry,
-            stats,
+            grown.stats,
         ))
+    }
+
+    fn pause_at(
+        &self,
+        member: u64,
+        from: Option<&PausedGrowth<V>>,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V>, AggregationError> {
+        if particles > self.particles {
+            return Err(AggregationError::Resume {
+                what: format!(
+                    "{particles} particles asked for, beyond the model's {}",
+                    self.particles
+                ),
+            });
+        }
+        let grown = match self.step {
+            StepRule::Exact => self.advance(V::Exact::exact()?, member, from, particles, progress),
+            StepRule::Minimum(length) => {
+                self.advance(MinimumStep { length }, member, from, particles, progress)
+            }
+        };
+        Ok(grown?.0)
     }
 }
 
@@ -324,6 +448,31 @@ impl<V: Space> Growth<V> for OffLattice<V> {
             StepRule::Minimum(length) => self.run(MinimumStep { length }, member, progress),
         }
     }
+}
+
+/// What a growth holds when it stops: positions, parents, counts and the pyramid's hint.
+type Grown<V> = (Vec<V>, Vec<u32>, GrowthStats, usize);
+
+/// Runs `engine` from its seed (`seeded`: radial growth) or from `from` until it holds
+/// `until` particles.
+fn drive<V: Space, G: LaunchGeometry<V>, N: NearRule<V>>(
+    mut engine: Engine<V, G, N>,
+    from: Option<&PausedGrowth<V>>,
+    seeded: bool,
+    until: usize,
+    rng: &mut Xoshiro256PlusPlus,
+    reporter: &mut Reporter<'_>,
+) -> Result<Grown<V>, AggregationError> {
+    match from {
+        Some(paused) => engine.replay(paused)?,
+        None if seeded => engine.seed()?,
+        None => {}
+    }
+    engine.run(until, rng, reporter)?;
+    let (bytes, hint) = (engine.bytes(), engine.hint());
+    let (positions, parents, mut stats) = engine.finish();
+    stats.memory_bytes = bytes;
+    Ok((positions, parents, stats, hint))
 }
 
 /// Fine cells across a substrate period: `lateral` = q·2^levels cells of side

@@ -11,4 +11,6 @@ mod growth_variants;
 mod harmonic_measure;
 mod isotropy;
 mod lune_exit;
+#[cfg(feature = "serde")]
+mod resumable_growth;
 mod substrate_memory;
