@@ -3,6 +3,7 @@
 //! ```text
 //! cargo run --release --example dla -- --dim 2|3 --particles N [--lattice] [--sticking P]
 //!     [--substrate] [--width W] [--seed S] [--dbm ETA] [--out DIR]
+//!     [--checkpoint-every N] [--resume FILE] [--stop-at N]
 //! ```
 //!
 //! Writes `cluster.csv` (columns `x,y[,z],radius,parent` in growth order; parent −1 for the
@@ -13,18 +14,24 @@
 //! ends with the `name: value` block: particles, radius of gyration, D from R_g(N),
 //! seconds (wall clock; and CPU seconds, which a loaded machine does not inflate),
 //! particles per second, bytes per particle (held by the growth, and peak resident).
+//!
+//! `--checkpoint-every N` pauses the growth every N particles and writes it to `dla.ckpt` in
+//! the output folder; `--resume FILE` with the same options grows on from such a file to
+//! the cluster of the uninterrupted growth, bit for bit (see
+//! `granular_examples::scenes::dla_pieces`); `--stop-at N` stops after N particles.
 
 use std::fs::File;
 use std::io::{BufWriter, Write};
-use std::path::Path;
+use std::path::{Path, PathBuf};
 
 use clap::Parser;
 use granular::aggregation::{
-    AggregationError, Cluster, DielectricBreakdown, Geometry, Growth, LatticeDla, NO_PARENT,
-    OffLattice, Progress, Space,
+    Cluster, DielectricBreakdown, Geometry, Growth, LatticeDla, NO_PARENT, OffLattice, Progress,
+    Resumable, Space,
 };
 use granular::core::Vector;
 use granular::prelude::{DVec2, DVec3};
+use granular_examples::scenes::dla_pieces::{self, CHECKPOINT, Pieces};
 use granular_examples::scenes::timing::cpu_seconds;
 use granular_examples::{Output, Report, cli, png::Image, progress, svg::viridis};
 
@@ -56,6 +63,15 @@ struct Cli {
     /// Dielectric breakdown model with exponent η on the square lattice (bare: η = 1)
     #[arg(long, value_name = "ETA", num_args = 0..=1, default_missing_value = "1.0")]
     dbm: Option<f64>,
+    /// Pause and write `dla.ckpt` every N particles (walker growths)
+    #[arg(long, value_name = "N", value_parser = clap::value_parser!(u64).range(1..))]
+    checkpoint_every: Option<u64>,
+    /// Continue the growth from a checkpoint written with the same options
+    #[arg(long, value_name = "FILE")]
+    resume: Option<PathBuf>,
+    /// Stop (writing the checkpoint) after N particles
+    #[arg(long, value_name = "N")]
+    stop_at: Option<usize>,
     #[command(flatten)]
     output: Output,
 }
@@ -68,6 +84,7 @@ struct Options {
     substrate: Option<f64>,
     seed: u64,
     dbm: Option<f64>,
+    pieces: Pieces,
 }
 
 fn main() {
@@ -89,9 +106,18 @@ fn run() -> Result<(), String> {
             .then(|| cli.width.unwrap_or_else(|| default_width(dim, n, lattice))),
         seed: cli.seed,
         dbm: cli.dbm,
+        pieces: Pieces {
+            every: cli.checkpoint_every.map(|n| n as usize),
+            resume: cli.resume,
+            stop_at: cli.stop_at,
+        },
     };
     let out = cli.output.dir("dla")?;
+    let in_pieces = options.pieces != Pieces::default();
     match (dim, options.dbm) {
+        (_, Some(_)) if in_pieces => Err(
+            "--checkpoint-every, --resume and --stop-at are for walker growths, not --dbm".into(),
+        ),
         (2, Some(eta)) => {
             let model = DielectricBreakdown::new(options.n, eta)
                 .map_err(|e| e.to_string())?
@@ -100,14 +126,14 @@ fn run() -> Result<(), String> {
             let (cluster, cpu) = timed(|progress| model.grow_member(0, progress), options.n)?;
             write_and_report(&cluster, cpu, &out)
         }
-        (2, None) => {
-            let (cluster, cpu) = grow::<DVec2>(&options)?;
-            write_and_report(&cluster, cpu, &out)
-        }
-        (3, None) => {
-            let (cluster, cpu) = grow::<DVec3>(&options)?;
-            write_and_report(&cluster, cpu, &out)
-        }
+        (2, None) => match grow::<DVec2>(&options, &out)? {
+            Some((cluster, cpu)) => write_and_report(&cluster, cpu, &out),
+            None => stopped(&out),
+        },
+        (3, None) => match grow::<DVec3>(&options, &out)? {
+            Some((cluster, cpu)) => write_and_report(&cluster, cpu, &out),
+            None => stopped(&out),
+        },
         (d, _) => Err(format!("--dim must be 2 or 3 (and 2 for --dbm), got {d}")),
     }
 }
@@ -126,10 +152,10 @@ fn default_width(dim: usize, n: usize, lattice: bool) -> f64 {
 
 /// Runs a growth with a progress bar (on a terminal); returns the cluster and the CPU
 /// seconds the growth took.
-fn timed<V: Vector>(
-    grow: impl FnOnce(&mut dyn FnMut(&Progress)) -> Result<Cluster<V>, AggregationError>,
+fn timed<T, E: std::fmt::Display>(
+    grow: impl FnOnce(&mut dyn FnMut(&Progress)) -> Result<T, E>,
     n: usize,
-) -> Result<(Cluster<V>, f64), String> {
+) -> Result<(T, f64), String> {
     let bar = progress::bar(n as u64, "growing");
     let mut show = |p: &Progress| {
         bar.set_position(p.particles as u64);
@@ -141,8 +167,36 @@ fn timed<V: Vector>(
     Ok((cluster, cpu_seconds() - start))
 }
 
-/// Lattice or off-lattice DLA as the options say.
-fn grow<V: Space>(o: &Options) -> Result<(Cluster<V>, f64), String> {
+/// The closing line of a growth stopped by `--stop-at`.
+fn stopped(out: &Path) -> Result<(), String> {
+    let mut report = Report::new();
+    report.line("checkpoint", out.join(CHECKPOINT).display());
+    report.print();
+    Ok(())
+}
+
+/// Grows `model` whole, or in the pieces the options ask for; `None` if it stopped early.
+fn grow_model<V: Space, G>(
+    model: &G,
+    o: &Options,
+    out: &Path,
+) -> Result<Option<(Cluster<V>, f64)>, String>
+where
+    G: Resumable<V>,
+    G::Site: serde::Serialize + serde::de::DeserializeOwned,
+{
+    if o.pieces == Pieces::default() {
+        return timed(|progress| model.grow_member(0, progress), o.n).map(Some);
+    }
+    let (cluster, cpu) = timed(
+        |progress| dla_pieces::grow(model, &o.pieces, out, progress),
+        o.n,
+    )?;
+    Ok(cluster.map(|c| (c, cpu)))
+}
+
+/// Lattice or off-lattice DLA as the options say; `None` if it stopped early.
+fn grow<V: Space>(o: &Options, out: &Path) -> Result<Option<(Cluster<V>, f64)>, String> {
     let every = (o.n / 20).max(1);
     if o.lattice {
         let mut model = LatticeDla::<V>::new(o.n)
@@ -153,7 +207,7 @@ fn grow<V: Space>(o: &Options) -> Result<(Cluster<V>, f64), String> {
         if let Some(w) = o.substrate {
             model = model.substrate(w as usize).map_err(|e| e.to_string())?;
         }
-        timed(|progress| model.grow_member(0, progress), o.n)
+        grow_model(&model, o, out)
     } else {
         let mut model = OffLattice::<V>::new(o.n, 1.0)
             .and_then(|m| m.sticking(o.sticking))
@@ -163,7 +217,7 @@ fn grow<V: Space>(o: &Options) -> Result<(Cluster<V>, f64), String> {
         if let Some(w) = o.substrate {
             model = model.substrate(w).map_err(|e| e.to_string())?;
         }
-        timed(|progress| model.grow_member(0, progress), o.n)
+        grow_model(&model, o, out)
     }
 }
 

@@ -72,7 +72,7 @@ pub use error::AggregationError;
 pub use lattice::LatticeDla;
 pub use launch::Launch;
 pub use off_lattice::{OffLattice, StepRule};
-pub use paused::PausedGrowth;
+pub use paused::{PausedGrowth, Resumable};
 pub use progress::Progress;
 pub use space::Space;
 

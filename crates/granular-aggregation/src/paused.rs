@@ -9,7 +9,12 @@
 
 use granular_core::rng::Xoshiro256PlusPlus;
 
-use crate::cluster::GrowthStats;
+use granular_core::Vector;
+
+use crate::Growth;
+use crate::cluster::{Cluster, GrowthStats};
+use crate::error::AggregationError;
+use crate::progress::Progress;
 
 /// A walker growth stopped after some particles stuck: the model's `grow_until` makes one,
 /// its `resume` (or `resume_until`) continues it. With the `serde` feature it serialises,
@@ -67,4 +72,48 @@ impl<P> PausedGrowth<P> {
     pub fn stats(&self) -> &GrowthStats {
         &self.stats
     }
+}
+
+/// A walker growth that pauses and resumes ([`crate::OffLattice`], [`crate::LatticeDla`]):
+/// the methods of each, for code that serves both.
+pub trait Resumable<V: Vector>: Growth<V> {
+    /// What a paused growth records per particle: a position, or a lattice site.
+    type Site;
+
+    /// The particle (site) count the growth ends at.
+    fn target(&self) -> usize;
+
+    /// Grows ensemble member `member` until it holds `particles` and pauses there.
+    ///
+    /// # Errors
+    /// [`AggregationError::Resume`] if `particles` exceeds [`Resumable::target`], else as
+    /// [`Growth::grow_member`].
+    fn grow_until(
+        &self,
+        member: u64,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<Self::Site>, AggregationError>;
+
+    /// Continues `paused` until it holds `particles` and pauses again.
+    ///
+    /// # Errors
+    /// [`AggregationError::Resume`] if `paused` holds more, or `particles` exceeds
+    /// [`Resumable::target`]; else as [`Growth::grow_member`].
+    fn resume_until(
+        &self,
+        paused: &PausedGrowth<Self::Site>,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<Self::Site>, AggregationError>;
+
+    /// Continues `paused` to the end: the cluster of the growth that never paused.
+    ///
+    /// # Errors
+    /// As [`Resumable::resume_until`].
+    fn resume(
+        &self,
+        paused: &PausedGrowth<Self::Site>,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<Cluster<V>, AggregationError>;
 }

@@ -6,6 +6,7 @@
 pub mod bouncing_ball_methods;
 pub mod cooling;
 pub mod dla_gallery;
+pub mod dla_pieces;
 pub mod newton_cradle;
 pub mod pile;
 pub mod rotating_drum;

@@ -779,3 +779,37 @@ fn exit_offset<V: Space, R: Rng + ?Sized>(law: &exit::ExitLaw, rng: &mut R) -> V
         }
     })
 }
+
+impl<V: Space> crate::Resumable<V> for LatticeDla<V> {
+    type Site = V::Lattice;
+
+    fn target(&self) -> usize {
+        self.sites
+    }
+
+    fn grow_until(
+        &self,
+        member: u64,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V::Lattice>, AggregationError> {
+        LatticeDla::grow_until(self, member, particles, progress)
+    }
+
+    fn resume_until(
+        &self,
+        paused: &PausedGrowth<V::Lattice>,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V::Lattice>, AggregationError> {
+        LatticeDla::resume_until(self, paused, particles, progress)
+    }
+
+    fn resume(
+        &self,
+        paused: &PausedGrowth<V::Lattice>,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<Cluster<V>, AggregationError> {
+        LatticeDla::resume(self, paused, progress)
+    }
+}

@@ -490,3 +490,37 @@ fn substrate_cells(width: f64, h: f64) -> (usize, usize, f64) {
     let lateral = q << levels;
     (lateral, levels, width / lateral as f64)
 }
+
+impl<V: Space> crate::Resumable<V> for OffLattice<V> {
+    type Site = V;
+
+    fn target(&self) -> usize {
+        self.particles
+    }
+
+    fn grow_until(
+        &self,
+        member: u64,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V>, AggregationError> {
+        OffLattice::grow_until(self, member, particles, progress)
+    }
+
+    fn resume_until(
+        &self,
+        paused: &PausedGrowth<V>,
+        particles: usize,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<PausedGrowth<V>, AggregationError> {
+        OffLattice::resume_until(self, paused, particles, progress)
+    }
+
+    fn resume(
+        &self,
+        paused: &PausedGrowth<V>,
+        progress: &mut dyn FnMut(&Progress),
+    ) -> Result<Cluster<V>, AggregationError> {
+        OffLattice::resume(self, paused, progress)
+    }
+}
