@@ -233,6 +233,14 @@ impl Estimate {
         self.fitted.clone()
     }
 
+    /// Whether the fitted range spans at least a decade in scale: the automatic ranges take
+    /// less only where the measured scales (or their steady part) span less.
+    #[must_use]
+    pub fn spans_a_decade(&self) -> bool {
+        let (lo, hi) = self.range();
+        hi / lo >= 10.0 * (1.0 - 1e-9)
+    }
+
     /// The local slopes at every point, as dimensions.
     #[must_use]
     pub fn local_slopes(&self) -> &[LocalSlope] {

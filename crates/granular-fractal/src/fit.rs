@@ -4,6 +4,7 @@ use core::ops::Range;
 
 use granular_core::params;
 
+use crate::auto_range;
 use crate::error::FractalError;
 use crate::periodic;
 
@@ -29,6 +30,7 @@ enum Kind {
     All,
     Between(f64, f64),
     Auto(f64),
+    LeastUncertain(f64),
 }
 
 impl FitRange {
@@ -65,6 +67,36 @@ impl FitRange {
     /// A tolerance that is not finite and positive.
     pub fn auto(tolerance: f64) -> Result<Self, FractalError> {
         Ok(Self::of(Kind::Auto(params::positive(
+            "local-slope tolerance",
+            tolerance,
+        )?)))
+    }
+
+    /// The least uncertain window of at least a decade: among windows of at least a decade
+    /// (less only where the measured scales span less, see [`crate::Estimate::spans_a_decade`])
+    /// whose range family (each end moved a factor 2 either way) lies within the measured
+    /// scales and whose local slopes stay within `±tolerance` of their fit, the one of
+    /// smallest √(fit error² + family half spread²), then widened one scale at a time while
+    /// its D moves by less than that uncertainty. A curve whose slope rises fast then slowly
+    /// is fitted on its slow part; scales added beyond a cut-off move D by at most the
+    /// chosen window's uncertainty (docs/theory.md, "Least-uncertain range"). With a log
+    /// period it is the same as [`FitRange::auto`].
+    ///
+    /// ```
+    /// use granular_fractal::{BoxCounting, Estimator, FitRange, test_fractals};
+    /// let triangle = test_fractals::sierpinski_triangle(9)?;
+    /// let e = BoxCounting::default()
+    ///     .fit(FitRange::least_uncertain(0.15)?)
+    ///     .estimate(&triangle)?;
+    /// assert!((e.dimension() - triangle.dimension()).abs() < 0.05, "{e}");
+    /// assert!(e.spans_a_decade());
+    /// # Ok::<(), granular_fractal::FractalError>(())
+    /// ```
+    ///
+    /// # Errors
+    /// A tolerance that is not finite and positive.
+    pub fn least_uncertain(tolerance: f64) -> Result<Self, FractalError> {
+        Ok(Self::of(Kind::LeastUncertain(params::positive(
             "local-slope tolerance",
             tolerance,
         )?)))
@@ -112,7 +144,7 @@ impl FitRange {
     #[must_use]
     pub fn tolerance(&self) -> Option<f64> {
         match self.kind {
-            Kind::Auto(t) => Some(t),
+            Kind::Auto(t) | Kind::LeastUncertain(t) => Some(t),
             _ => None,
         }
     }
@@ -171,10 +203,13 @@ pub(crate) fn choose(
             let last = x.iter().rposition(|&v| inside(v)).map_or(first, |l| l + 1);
             first..last.max(first)
         }
-        Kind::Auto(tolerance) => {
-            return match range.period {
-                Some(period) => periodic::auto(method, tolerance, period, x, y, to_dimension),
-                None => auto(method, tolerance, x, y, to_dimension),
+        Kind::Auto(tolerance) | Kind::LeastUncertain(tolerance) => {
+            return match (range.period, range.kind) {
+                (Some(period), _) => periodic::auto(method, tolerance, period, x, y, to_dimension),
+                (None, Kind::LeastUncertain(_)) => {
+                    auto_range::least_uncertain(method, tolerance, x, y, to_dimension)
+                }
+                _ => auto(method, tolerance, x, y, to_dimension),
             };
         }
     };
@@ -202,17 +237,17 @@ pub const SLOPE_WINDOW: f64 = 4.0;
 
 /// Prefix sums for O(1) least squares over any run of consecutive points.
 pub(crate) struct Sums {
-    s: Vec<[f64; 5]>,
+    s: Vec<[f64; 6]>,
 }
 
 impl Sums {
     pub(crate) fn new(x: &[f64], y: &[f64]) -> Self {
-        let mut s = vec![[0.0; 5]];
-        let mut acc = [0.0; 5];
+        let mut s = vec![[0.0; 6]];
+        let mut acc = [0.0; 6];
         for (&a, &b) in x.iter().zip(y) {
             // Shifted by the first point to keep the sums well conditioned.
             let (a, b) = (a - x[0], b - y[0]);
-            for (t, v) in acc.iter_mut().zip([1.0, a, b, a * a, a * b]) {
+            for (t, v) in acc.iter_mut().zip([1.0, a, b, a * a, a * b, b * b]) {
                 *t += v;
             }
             s.push(acc);
@@ -220,17 +255,30 @@ impl Sums {
         Self { s }
     }
 
-    /// Slope over points `range`.
-    fn slope(&self, range: Range<usize>) -> f64 {
+    /// Centred sums (n, Sxx, Sxy, Syy) over points `range`.
+    fn centred(&self, range: Range<usize>) -> [f64; 4] {
         let (hi, lo) = (self.s[range.end], self.s[range.start]);
-        let [n, sx, sy, sxx, sxy] = core::array::from_fn(|k| hi[k] - lo[k]);
-        (n * sxy - sx * sy) / (n * sxx - sx * sx)
+        let [n, sx, sy, sxx, sxy, syy] = core::array::from_fn(|k| hi[k] - lo[k]);
+        [n, sxx - sx * sx / n, sxy - sx * sy / n, syy - sy * sy / n]
+    }
+
+    /// Slope over points `range`.
+    pub(crate) fn slope(&self, range: Range<usize>) -> f64 {
+        let [_, sxx, sxy, _] = self.centred(range);
+        sxy / sxx
+    }
+
+    /// Standard error of the slope over points `range` (≥ 3 points), as [`least_squares`].
+    pub(crate) fn slope_error(&self, range: Range<usize>) -> f64 {
+        let [n, sxx, sxy, syy] = self.centred(range);
+        let residual = (syy - sxy / sxx * sxy).max(0.0);
+        (residual / ((n - 2.0) * sxx)).sqrt()
     }
 }
 
 /// Local slope at each point of `window`: the least-squares slope over the points of the
 /// window within a factor √[`SLOPE_WINDOW`] of it in scale (at least its two neighbours).
-fn smoothed<'a>(
+pub(crate) fn smoothed<'a>(
     x: &'a [f64],
     sums: &'a Sums,
     window: Range<usize>,
@@ -420,8 +468,21 @@ mod tests {
     fn auto_range_finds_the_straight_part() {
         // Slope 2 for ln x in [0, 5], then a bend to slope 0.5 over [5, 6.5]: the widest
         // straight part is the first 11 points (spacing 0.5).
+        let (x, y) = straight_then_bent();
+        let r = choose("test", FitRange::auto(0.05).unwrap(), &x, &y, |s| s).unwrap();
+        assert_eq!(r, 0..11);
+        // No range of width ln 4 is straight within 0.01 once every point bends.
+        let bent: Vec<f64> = x.iter().map(|v| v * v).collect();
+        assert!(matches!(
+            choose("test", FitRange::auto(0.01).unwrap(), &x, &bent, |s| s),
+            Err(FractalError::NoScalingRange { .. })
+        ));
+    }
+
+    /// Slope 2 for ln x in [0, 5], then slope 0.5 over [5, 6.5], spacing 0.5.
+    fn straight_then_bent() -> (Vec<f64>, Vec<f64>) {
         let x: Vec<f64> = (0..14).map(|k| 0.5 * f64::from(k)).collect();
-        let y: Vec<f64> = x
+        let y = x
             .iter()
             .map(|&v| {
                 if v <= 5.0 {
@@ -431,13 +492,18 @@ mod tests {
                 }
             })
             .collect();
-        let r = choose("test", FitRange::auto(0.05).unwrap(), &x, &y, |s| s).unwrap();
-        assert_eq!(r, 0..11);
-        // No range of width ln 4 is straight within 0.01 once every point bends.
-        let bent: Vec<f64> = x.iter().map(|v| v * v).collect();
-        assert!(matches!(
-            choose("test", FitRange::auto(0.01).unwrap(), &x, &bent, |s| s),
-            Err(FractalError::NoScalingRange { .. })
-        ));
+        (x, y)
+    }
+
+    #[test]
+    fn least_uncertain_range_keeps_its_family_on_the_straight_part() {
+        // Every window whose ends, moved by ln 2 to the nearest scale, stay in [0, 5] has
+        // zero fit error and zero family spread; the widest of them is x ∈ [0.5, 4.5]
+        // (its upper end + ln 2 lands on 5.0; x = 0 has no scale a factor 2 below it).
+        // Widening then adds x = 0 and 5.0, the ends of the straight part (D unchanged,
+        // where x = 5.5 would move it), and stops.
+        let (x, y) = straight_then_bent();
+        let fit = FitRange::least_uncertain(0.05).unwrap();
+        assert_eq!(choose("test", fit, &x, &y, |s| s).unwrap(), 0..11);
     }
 }

@@ -40,6 +40,7 @@
 //! # Ok::<(), granular_fractal::FractalError>(())
 //! ```
 
+mod auto_range;
 pub mod box_counting;
 pub mod correlation;
 pub mod ensemble;
