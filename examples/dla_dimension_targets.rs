@@ -4,7 +4,7 @@
 //!
 //! ```text
 //! cargo run --release --example dla_dimension_targets -- [--particles N] [--clusters M]
-//!     [--dim 2|3] [--seed S] [--cache DIR] [--out DIR]
+//!     [--dim 2|3] [--seed S] [--cache DIR] [--fit auto|least-uncertain] [--out DIR]
 //! ```
 //!
 //! Member k of `OffLattice::new(N, 1.0).seed(S)` (random stream k of seed S, the same cluster
@@ -16,7 +16,10 @@
 //! in 2D within 0.02, 2.50 in 3D within 0.05, on every single cluster; and the stated ± of a
 //! cluster should cover the ensemble spread σ (its mean at least σ). `--cache DIR` keeps the
 //! grown clusters as raw little-endian f64 files and reads them back on the next run.
-//! Writes `table.md` to `--out` (default `out/dla_dimension_targets`).
+//! `--fit least-uncertain` fits every estimator over `FitRange::least_uncertain(0.15)` instead
+//! of its automatic range. Writes `table.md`, the local slopes of cluster 0 (`local_slopes.md`)
+//! and every measured point of every estimate (`curves.tsv`) to `--out` (default
+//! `out/dla_dimension_targets`).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};
@@ -25,7 +28,8 @@ use clap::Parser;
 use granular::aggregation::{Growth, OffLattice, Space};
 use granular::core::{PointSet, Vector};
 use granular::fractal::{
-    BoxCounting, Correlation, Estimate, Estimator, FractalError, Gyration, MassRadius, Sandbox,
+    BoxCounting, Correlation, Estimate, Estimator, FitRange, FractalError, Gyration, MassRadius,
+    Sandbox,
 };
 use granular::prelude::{DVec2, DVec3};
 use granular_examples::scenes::timing::cpu_seconds;
@@ -50,6 +54,10 @@ struct Cli {
     /// Folder in which grown clusters are kept and from which they are read back
     #[arg(long, value_name = "DIR")]
     cache: Option<PathBuf>,
+    /// Automatic fit range: `auto` (the default, widest steady window) or
+    /// `least-uncertain` (`FitRange::least_uncertain`), both with tolerance 0.15
+    #[arg(long, default_value = "auto")]
+    fit: String,
     #[command(flatten)]
     output: Output,
 }
@@ -91,6 +99,15 @@ struct Column {
 }
 
 fn targets<V: Space>(cli: &Cli, target: f64, bar: f64, out: &Path) -> Result<(), String> {
+    let fit = match cli.fit.as_str() {
+        "auto" => None,
+        "least-uncertain" => Some(FitRange::least_uncertain(0.15).map_err(|e| e.to_string())?),
+        other => {
+            return Err(format!(
+                "--fit must be auto or least-uncertain, got {other}"
+            ));
+        }
+    };
     let model = OffLattice::<V>::new(cli.particles, 1.0)
         .map_err(|e| e.to_string())?
         .seed(cli.seed);
@@ -104,7 +121,7 @@ fn targets<V: Space>(cli: &Cli, target: f64, bar: f64, out: &Path) -> Result<(),
         growth_cpu += cpu_seconds() - start;
         for (column, name) in columns.iter_mut().zip(METHODS) {
             let start = cpu_seconds();
-            let estimate = estimate(name, &set);
+            let estimate = estimate(name, fit, &set);
             column.cpu += cpu_seconds() - start;
             column.estimates.push(estimate);
         }
@@ -112,7 +129,10 @@ fn targets<V: Space>(cli: &Cli, target: f64, bar: f64, out: &Path) -> Result<(),
         progress.inc(1);
     }
     progress.finish_and_clear();
-    let ensemble_gyration = Gyration::default().ensemble(&sets);
+    let ensemble_gyration = match fit {
+        None => Gyration::default().ensemble(&sets),
+        Some(f) => Gyration::default().fit(f).ensemble(&sets),
+    };
     let mut report = Report::new();
     report
         .line("dimension", V::DIM)
@@ -156,19 +176,29 @@ fn targets<V: Space>(cli: &Cli, target: f64, bar: f64, out: &Path) -> Result<(),
     std::fs::write(out.join("table.md"), &table).map_err(|e| e.to_string())?;
     std::fs::write(out.join("local_slopes.md"), local_slopes(&columns))
         .map_err(|e| e.to_string())?;
+    std::fs::write(out.join("curves.tsv"), curves(&columns)).map_err(|e| e.to_string())?;
     report.line("output", out.display());
     report.print();
     Ok(())
 }
 
-/// Runs estimator `name` with its defaults.
-fn estimate<V: Vector, S: PointSet<V>>(name: &str, set: &S) -> Result<Estimate, FractalError> {
-    match name {
-        "box_counting" => BoxCounting::default().estimate(set),
-        "sandbox" => Sandbox::default().estimate(set),
-        "correlation" => Correlation::default().estimate(set),
-        "mass_radius" => MassRadius::default().estimate(set),
-        _ => Gyration::default().estimate(set),
+/// Runs estimator `name` with its defaults, or with automatic range `fit` if given.
+fn estimate<V: Vector, S: PointSet<V>>(
+    name: &str,
+    fit: Option<FitRange>,
+    set: &S,
+) -> Result<Estimate, FractalError> {
+    match (name, fit) {
+        ("box_counting", None) => BoxCounting::default().estimate(set),
+        ("box_counting", Some(f)) => BoxCounting::default().fit(f).estimate(set),
+        ("sandbox", None) => Sandbox::default().estimate(set),
+        ("sandbox", Some(f)) => Sandbox::default().fit(f).estimate(set),
+        ("correlation", None) => Correlation::default().estimate(set),
+        ("correlation", Some(f)) => Correlation::default().fit(f).estimate(set),
+        ("mass_radius", None) => MassRadius::default().estimate(set),
+        ("mass_radius", Some(f)) => MassRadius::default().fit(f).estimate(set),
+        (_, None) => Gyration::default().estimate(set),
+        (_, Some(f)) => Gyration::default().fit(f).estimate(set),
     }
 }
 
@@ -300,6 +330,28 @@ fn local_slopes(columns: &[Column]) -> String {
             for (i, s) in e.local_slopes().iter().enumerate() {
                 let mark = if fitted.contains(&i) { "*" } else { " " };
                 let _ = writeln!(text, "{mark} {:>10.2} {:.4}", s.scale, s.dimension);
+            }
+        }
+    }
+    text
+}
+
+/// Every measured point of every estimate, one line each: estimator, cluster, scale,
+/// measure, and whether the automatic range fitted it (tab-separated).
+fn curves(columns: &[Column]) -> String {
+    let mut text = String::from("estimator\tcluster\tscale\tmeasure\tfitted\n");
+    for (column, name) in columns.iter().zip(METHODS) {
+        for (k, e) in column.estimates.iter().enumerate() {
+            let Ok(e) = e else { continue };
+            let fitted = e.fitted();
+            for (i, p) in e.points().iter().enumerate() {
+                let _ = writeln!(
+                    text,
+                    "{name}\t{k}\t{:e}\t{:e}\t{}",
+                    p.scale,
+                    p.measure,
+                    u8::from(fitted.contains(&i))
+                );
             }
         }
     }
