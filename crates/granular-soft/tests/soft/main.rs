@@ -22,6 +22,7 @@ mod linear_restitution;
 mod monodisperse;
 mod moving_wall;
 mod neighbour_search;
+mod non_finite_forces;
 mod parry_walls;
 mod reference;
 mod resting_column;
