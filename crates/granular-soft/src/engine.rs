@@ -10,7 +10,7 @@ use granular_scene::{
 
 use crate::contacts::{self, PairContact};
 use crate::error::SoftError;
-use crate::finite::{Contributions, StateColumns};
+use crate::finite::StateColumns;
 use crate::integrator::{Integrator, State, VelocityVerlet};
 use crate::law::{ContactForce, Kinematics, PairProperties};
 use crate::neighbour::VerletList;
@@ -1014,14 +1014,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
         core::mem::swap(&mut self.force, &mut self.prev_force);
         core::mem::swap(&mut self.torque, &mut self.prev_torque);
-        // The columns are searched only when a contribution was not finite.
-        let result = self.compute_forces(t, dt).and_then(|total| {
-            if total.finite() {
-                Ok(())
-            } else {
-                self.check_finite(t, Columns5::ForcesOnly)
-            }
-        });
+        let result = self
+            .compute_forces(t, dt)
+            .and_then(|()| self.check_finite(t, Columns5::ForcesOnly));
         for piston in &mut self.pistons {
             piston.kick(&self.wall_loads, dt);
         }
@@ -1039,52 +1034,40 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
     }
 
-    /// Contact forces and torques at time `t` into `force`, `torque`; returns the sum of
-    /// their contributions (see [`finite`](crate::finite)).
-    fn compute_forces(&mut self, t: f64, dt: f64) -> Result<Contributions<V>, SoftError> {
+    /// Contact forces and torques at time `t` into `force`, `torque`.
+    fn compute_forces(&mut self, t: f64, dt: f64) -> Result<(), SoftError> {
         let zero_w = S::store_omega::<V>(V::Angular::default());
         self.force.iter_mut().for_each(|f| *f = V::ZERO);
         if S::ROTATES {
             self.torque.iter_mut().for_each(|w| *w = zero_w);
         }
         let mut worst = Worst::default();
-        let mut total = Contributions::new();
         let uniform = self.uniform.is_some();
         let sheared = self.boundaries.lees_edwards.is_some();
         let periodic = self.boundaries.any_periodic();
         let contacts = match (periodic, sheared, uniform, self.mixed.is_some()) {
             (_, _, _, true) if sheared => {
-                self.pair_forces::<true, true, false, true>(&mut worst, &mut total, dt)
+                self.pair_forces::<true, true, false, true>(&mut worst, dt)
             }
-            (true, _, _, true) => {
-                self.pair_forces::<true, false, false, true>(&mut worst, &mut total, dt)
-            }
-            (false, _, _, true) => {
-                self.pair_forces::<false, false, false, true>(&mut worst, &mut total, dt)
-            }
-            (_, true, false, _) => {
-                self.pair_forces::<true, true, false, false>(&mut worst, &mut total, dt)
-            }
-            (_, true, true, _) => {
-                self.pair_forces::<true, true, true, false>(&mut worst, &mut total, dt)
-            }
+            (true, _, _, true) => self.pair_forces::<true, false, false, true>(&mut worst, dt),
+            (false, _, _, true) => self.pair_forces::<false, false, false, true>(&mut worst, dt),
+            (_, true, false, _) => self.pair_forces::<true, true, false, false>(&mut worst, dt),
+            (_, true, true, _) => self.pair_forces::<true, true, true, false>(&mut worst, dt),
             (false, false, true, _) => {
-                self.pair_forces::<false, false, true, false>(&mut worst, &mut total, dt)
+                self.pair_forces::<false, false, true, false>(&mut worst, dt)
             }
             (false, false, false, _) => {
-                self.pair_forces::<false, false, false, false>(&mut worst, &mut total, dt)
+                self.pair_forces::<false, false, false, false>(&mut worst, dt)
             }
             (true, false, false, _) => {
-                self.pair_forces::<true, false, false, false>(&mut worst, &mut total, dt)
+                self.pair_forces::<true, false, false, false>(&mut worst, dt)
             }
-            (true, false, true, _) => {
-                self.pair_forces::<true, false, true, false>(&mut worst, &mut total, dt)
-            }
+            (true, false, true, _) => self.pair_forces::<true, false, true, false>(&mut worst, dt),
         };
         let wall_contacts = if self.surfaces.is_empty() {
             0
         } else {
-            self.wall_forces(t, &mut worst, &mut total, dt)
+            self.wall_forces(t, &mut worst, dt)
         };
         self.last = SoftStats {
             steps: 1,
@@ -1107,7 +1090,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 time: t,
             });
         }
-        Ok(total)
+        Ok(())
     }
 
     /// The hot loop: the particle–particle forces (see [`pairs`](crate::pairs)).
@@ -1120,7 +1103,6 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     >(
         &mut self,
         worst: &mut Worst,
-        total: &mut Contributions<V>,
         dt: f64,
     ) -> usize {
         let n = self.x.len();
@@ -1146,18 +1128,11 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             &self.law,
             self.mixed.as_ref(),
             worst,
-            total,
             dt,
         )
     }
 
-    fn wall_forces(
-        &mut self,
-        t: f64,
-        worst: &mut Worst,
-        total: &mut Contributions<V>,
-        dt: f64,
-    ) -> usize {
+    fn wall_forces(&mut self, t: f64, worst: &mut Worst, dt: f64) -> usize {
         let has_history = core::mem::size_of::<L::History>() > 0;
         let mut contacts = 0;
         self.wall_loads.fill(WallLoad::default());
@@ -1194,7 +1169,6 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 let resp = law.force(&kin, &mut lists.history[q], dt);
                 let f = n * resp.normal + resp.tangential;
                 self.force[i] += f;
-                total.force(f);
                 // The wall feels −f at the contact point (and the opposite rolling torque).
                 load.force -= f;
                 load.torque -= c.point.cross(f);
@@ -1209,7 +1183,6 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 if L::ROLLING && S::ROTATES {
                     self.torque[i] =
                         S::store_omega::<V>(S::omega::<V>(self.torque[i]) + resp.rolling_torque);
-                    total.rolling_torque(resp.rolling_torque);
                 }
             }
         }
@@ -1317,11 +1290,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     ///
     /// A step computes new forces and torques from the state; the state follows from them
     /// and from its finite predecessor, so checking the forces at every step finds a NaN or
-    /// infinity at the step that produced it. The step tests the sum of the contributions
-    /// its force pass added (see [`finite`](crate::finite)) and calls this search only when
-    /// that sum is not finite. Only an overflow (values near 10³⁰⁸: of x or v themselves, or
-    /// of a column summing finite contributions) would wait for the check of every column
-    /// at the end of the call.
+    /// infinity at the step that produced it. Only an overflow of x or v themselves (values
+    /// near 10³⁰⁸) would wait for the check of every column at the end of the call. Reading
+    /// two columns per step rather than five keeps the check's memory traffic small.
     fn check_finite(&self, t: f64, which: Columns5) -> Result<(), SoftError> {
         let state = which == Columns5::All;
         let columns = StateColumns::<V, S> {

@@ -1,17 +1,10 @@
-//! Finiteness of the state columns.
+//! Finiteness of the state columns, checked once per step.
 //!
-//! Each step, the force pass sums every force and rolling torque it adds to the columns
-//! ([`Contributions`]); one test of that sum after the pass replaces a pass over the force
-//! and torque columns. The sum is finite when every term is (a NaN or an infinity makes it
-//! NaN or infinite, and nothing turns either back into a finite number), and the columns
-//! are then sums of finite terms: finite unless they overflow. The spin torque of a
-//! tangential force, (a n) × f_t, is finite when f = f_n n + f_t is (a unit n, a finite
-//! radius), so only the rolling torque needs a sum of its own. When the test fails, the
-//! slow path ([`StateColumns::first_non_finite`]) searches the columns for the first bad
-//! particle; a sum that overflowed while every entry is finite finds none and reports none.
-//!
-//! Every column (positions and velocities too) is read once per call by the same fast test
-//! (a column's sum), then the same search.
+//! The fast test sums a column: the sum is finite when every entry is (a NaN or an infinity
+//! makes it NaN or infinite, and nothing turns either back into a finite number). A sum of
+//! finite entries that overflows only sends the check to its second pass, which looks for
+//! the first bad particle and, finding none, reports none. One addition per component and
+//! no multiply per entry.
 
 use granular_core::{Angular, Spin, Vector};
 
@@ -33,50 +26,6 @@ fn angulars_finite<A: Angular>(column: impl Iterator<Item = A>) -> bool {
         acc += c;
     }
     acc.is_finite()
-}
-
-/// The sum of every force and rolling torque a force pass adds to the columns: finite iff
-/// every contribution is (or the sum overflowed, which only sends the check to its search).
-/// Three additions per contact, beside a law of a few hundred operations, and no pass of
-/// its own over the columns.
-#[derive(Debug, Clone, Copy)]
-pub(crate) struct Contributions<V: Vector> {
-    force: V,
-    rolling_torque: V::Angular,
-}
-
-impl<V: Vector> Contributions<V> {
-    /// No contribution yet.
-    pub(crate) fn new() -> Self {
-        Self {
-            force: V::ZERO,
-            rolling_torque: V::Angular::ZERO,
-        }
-    }
-
-    /// A contact force, added to one body (and its opposite to the other).
-    #[inline(always)]
-    pub(crate) fn force(&mut self, f: V) {
-        self.force += f;
-    }
-
-    /// A rolling torque, added to one body (and its opposite to the other).
-    #[inline(always)]
-    pub(crate) fn rolling_torque(&mut self, t: V::Angular) {
-        self.rolling_torque += t;
-    }
-
-    /// The contributions of `other` too.
-    #[inline(always)]
-    pub(crate) fn add(&mut self, other: &Self) {
-        self.force += other.force;
-        self.rolling_torque += other.rolling_torque;
-    }
-
-    /// Whether every contribution was finite (false too when the sum overflowed).
-    pub(crate) fn finite(&self) -> bool {
-        self.force.is_finite() && self.rolling_torque.is_finite()
-    }
 }
 
 /// The state columns of a step, all in the engine's numbering.
@@ -125,25 +74,6 @@ mod tests {
     use super::*;
     use glam::DVec3;
     use granular_core::Spinning;
-
-    #[test]
-    fn a_sum_of_contributions_is_finite_iff_every_one_is() {
-        let sum = |forces: &[DVec3], torques: &[DVec3]| {
-            let mut c = Contributions::<DVec3>::new();
-            forces.iter().for_each(|&f| c.force(f));
-            torques.iter().for_each(|&t| c.rolling_torque(t));
-            let mut total = Contributions::new();
-            total.add(&c);
-            total.finite()
-        };
-        let big = DVec3::splat(1e300);
-        assert!(sum(&[big, -big, DVec3::ONE], &[big]));
-        assert!(!sum(&[DVec3::ONE, DVec3::new(0.0, f64::NAN, 0.0)], &[]));
-        assert!(!sum(&[DVec3::ONE], &[DVec3::new(0.0, 0.0, f64::INFINITY)]));
-        // +∞ and −∞ meet as NaN: still not finite.
-        let inf = DVec3::new(f64::INFINITY, 0.0, 0.0);
-        assert!(!sum(&[inf, -inf], &[]));
-    }
 
     #[test]
     fn finds_the_first_bad_particle_in_any_column() {

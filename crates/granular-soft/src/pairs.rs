@@ -17,7 +17,6 @@
 use granular_core::{Spin, Vector};
 use granular_scene::{MaterialId, PairTable};
 
-use crate::finite::Contributions;
 use crate::law::{ContactForce, Kinematics, PairProperties};
 use crate::near::NearPair;
 use crate::neighbour::{IMAGES, VerletList};
@@ -73,8 +72,7 @@ pub(crate) struct Sums<'a, V: Vector, S: Spin> {
 /// `SHEARED`: the images slide (Lees–Edwards), which shifts relative velocities too;
 /// `UNIFORM`: every particle has the radius and inverse mass of `c.uniform` (a monodisperse
 /// bed), so no contact loads them; `MIXED`: the particles are a mixture of materials and
-/// each contact takes its law from `laws` (else every contact takes `law`). Every force and
-/// rolling torque added is summed into `total` (for the finiteness check). `batch` is
+/// each contact takes its law from `laws` (else every contact takes `law`). `batch` is
 /// scratch space.
 #[allow(clippy::too_many_arguments)]
 pub(crate) fn pair_forces<
@@ -93,7 +91,6 @@ pub(crate) fn pair_forces<
     law: &L,
     laws: Option<&PairTable<L>>,
     worst: &mut Worst,
-    total: &mut Contributions<V>,
     dt: f64,
 ) -> usize
 where
@@ -185,7 +182,6 @@ where
             laws,
             worst,
             &mut deepest,
-            total,
             dt,
         );
     }
@@ -214,7 +210,6 @@ fn touching_forces<
     laws: Option<&PairTable<L>>,
     worst: &mut Worst,
     deepest: &mut f64,
-    total: &mut Contributions<V>,
     dt: f64,
 ) -> usize {
     // Every column cut to the same length: one check of an index against `n` then covers
@@ -226,8 +221,6 @@ fn touching_forces<
     // A mixture has a material per particle; the one-law path reads none.
     let material = if MIXED { &c.material[..n] } else { &[] };
     let mut contacts = 0;
-    // Summed in a local, which stays in registers across the loop.
-    let mut added = Contributions::<V>::new();
     for t in batch {
         let (i, j, entry) = (t.i as usize, t.j as usize, t.entry as usize);
         if i >= n || j >= n {
@@ -277,7 +270,6 @@ fn touching_forces<
                         dt,
                         &mut lower[i],
                         &mut upper[0],
-                        &mut added,
                     );
                 }
                 let fraction = reach / ri.min(rj);
@@ -322,7 +314,6 @@ fn touching_forces<
         let f = n_ij * resp.normal + resp.tangential;
         force[i] += f;
         force[j] -= f;
-        added.force(f);
         if L::TANGENTIAL && S::ROTATES {
             // τ_i = (−a_i n) × f_t, τ_j = (a_j n) × (−f_t).
             let nf = n_ij.cross(resp.tangential);
@@ -332,10 +323,8 @@ fn touching_forces<
         if L::ROLLING && S::ROTATES {
             torque[i] = S::store_omega::<V>(S::omega::<V>(torque[i]) + resp.rolling_torque);
             torque[j] = S::store_omega::<V>(S::omega::<V>(torque[j]) - resp.rolling_torque);
-            added.rolling_torque(resp.rolling_torque);
         }
     }
-    total.add(&added);
     contacts
 }
 
@@ -354,7 +343,6 @@ fn coinciding<V: Vector, S: Spin, L: ContactForce<V, S>>(
     dt: f64,
     fi: &mut V,
     fj: &mut V,
-    total: &mut Contributions<V>,
 ) {
     let kin = coinciding_kinematics(
         reach,
@@ -366,7 +354,6 @@ fn coinciding<V: Vector, S: Spin, L: ContactForce<V, S>>(
     let f = V::unit(0) * law.force(&kin, hist, dt).normal;
     *fi += f;
     *fj -= f;
-    total.force(f);
 }
 
 /// The kinematics of two coinciding centres: full overlap along the fixed x̂ axis, no rate,
