@@ -223,12 +223,13 @@ mod tests {
     #[test]
     fn a_plateau_between_a_crossover_and_a_drift_is_fitted_there() {
         // 31 scales over ln r ∈ [0, 7.5]: the plateau (local slope within 0.005 of 1.7)
-        // spans t ∈ [2.05, 5.1], 1.3 decades, and its fit must be within 0.01 of 1.7.
+        // spans t ∈ [2.05, 5.1], 1.3 decades, so a fit on it is within 0.005 of 1.7; the
+        // widest window within ±0.15 (`FitRange::auto`) takes t ∈ [0.25, 7.5] and reads 1.708.
         let x: Vec<f64> = (0..31).map(|k| 0.25 * f64::from(k)).collect();
         let y: Vec<f64> = x.iter().map(|&t| crossover_plateau_drift(t)).collect();
         let r = least_uncertain("test", 0.15, &x, &y, |s| s).unwrap();
         let d = Sums::new(&x, &y).slope(r.clone());
-        assert!((d - 1.7).abs() < 0.01, "D = {d} over {r:?}");
+        assert!((d - 1.7).abs() < 0.005, "D = {d} over {r:?}");
         assert!(x[r.end - 1] - x[r.start] >= core::f64::consts::LN_10 - 1e-9);
     }
 
@@ -247,9 +248,13 @@ mod tests {
     fn scales_added_beyond_the_cut_offs_move_d_less_than_its_stated_error() {
         // The same curve measured a factor e^0.75 ≈ 2.1 further on either side, where its
         // crossover (local slope down to 0.37) and its drift (up to 1.86) continue.
+        // The move is bounded by the stated error; here the steadiest window and its
+        // widening are the same on both, so D is the same to roundoff (the widest window
+        // within ±0.15 moves by 0.010, from 1.708 to 1.718).
         let (d, error) = fitted(0..=30);
         let (wider, _) = fitted(-3..=33);
         assert!((wider - d).abs() < error, "D {d} ± {error} became {wider}");
+        assert!((wider - d).abs() < 1e-9, "D {d} became {wider}");
     }
 
     #[test]
