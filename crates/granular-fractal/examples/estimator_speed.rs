@@ -2,7 +2,7 @@
 //!
 //! ```text
 //! cargo run --release -p granular-fractal --example estimator_speed -- \
-//!     [--particles N] [--seed S] [--cache FILE] [--only NAME]
+//!     [--particles N] [--seed S] [--cache FILE] [--only NAME] [--raw3 FILE]
 //! ```
 //!
 //! The cluster (10⁶ particles of radius 1 by default, grown by granular-aggregation's
@@ -10,14 +10,16 @@
 //! `/tmp/granular-dla2d-N-S.csv`) and read back on later runs, so that the timings compare
 //! estimators, not growth. Each estimator is timed by the CPU time of this thread, which a
 //! loaded machine stretches far less than the wall clock. `--only` times one estimator:
-//! `box`, `sandbox`, `correlation`, `gyration` or `mass-radius`.
+//! `box`, `sandbox`, `correlation`, `gyration` or `mass-radius`. `--raw3 FILE` times them
+//! instead on a 3D cluster kept by `dla_dimension_targets --cache` (little-endian f64
+//! triples in growth order), read as that harness reads it: grown from its first point.
 
 use std::fmt::Write as _;
-use std::path::PathBuf;
+use std::path::{Path, PathBuf};
 
-use glam::DVec2;
+use glam::{DVec2, DVec3};
 use granular_aggregation::{Growth, OffLattice};
-use granular_core::PointCloud;
+use granular_core::{PointCloud, PointSet, Vector};
 use granular_fractal::read::read_points_file;
 use granular_fractal::{
     BoxCounting, Correlation, Estimate, Estimator, FractalError, Gyration, MassRadius, Sandbox,
@@ -28,6 +30,7 @@ struct Options {
     seed: u64,
     cache: Option<PathBuf>,
     only: Option<String>,
+    raw3: Option<PathBuf>,
 }
 
 fn options() -> Result<Options, String> {
@@ -36,6 +39,7 @@ fn options() -> Result<Options, String> {
         seed: 1,
         cache: None,
         only: None,
+        raw3: None,
     };
     let mut args = std::env::args().skip(1);
     while let Some(flag) = args.next() {
@@ -45,6 +49,7 @@ fn options() -> Result<Options, String> {
             "--seed" => o.seed = value()?.parse().map_err(|e| format!("{e}"))?,
             "--cache" => o.cache = Some(PathBuf::from(value()?)),
             "--only" => o.only = Some(value()?),
+            "--raw3" => o.raw3 = Some(PathBuf::from(value()?)),
             _ => return Err(format!("unknown option {flag}")),
         }
     }
@@ -78,6 +83,33 @@ fn cluster(o: &Options) -> Result<PointCloud<DVec2>, String> {
     table.cloud().map_err(|e| e.to_string())
 }
 
+/// A cluster in growth order, grown from its first point.
+struct Grown<V>(Vec<V>);
+
+impl<V: Vector> PointSet<V> for Grown<V> {
+    fn positions(&self) -> &[V] {
+        &self.0
+    }
+
+    fn growth_seed(&self) -> Option<usize> {
+        Some(0)
+    }
+}
+
+/// The 3D cluster of a raw file of little-endian f64 triples.
+fn raw_cluster(path: &Path) -> Result<Grown<DVec3>, String> {
+    let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
+    let x: Vec<f64> = bytes
+        .chunks_exact(8)
+        .map(|b| f64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
+        .collect();
+    Ok(Grown(
+        x.chunks_exact(3)
+            .map(|c| DVec3::new(c[0], c[1], c[2]))
+            .collect(),
+    ))
+}
+
 /// One estimator on the cluster.
 type Run<'a> = dyn Fn() -> Result<Estimate, FractalError> + 'a;
 
@@ -85,30 +117,37 @@ fn thread_seconds() -> f64 {
     cpu_time::ThreadTime::try_now().map_or(f64::NAN, |t| t.as_duration().as_secs_f64())
 }
 
+/// Times every estimator (or the one of `--only`) on `set`.
+fn time_all<V: Vector, S: PointSet<V>>(o: &Options, set: &S) -> Result<(), String> {
+    let estimators: [(&str, &Run); 5] = [
+        ("box", &|| BoxCounting::default().estimate(set)),
+        ("sandbox", &|| Sandbox::default().estimate(set)),
+        ("correlation", &|| Correlation::default().estimate(set)),
+        ("gyration", &|| Gyration::default().estimate(set)),
+        ("mass-radius", &|| MassRadius::default().estimate(set)),
+    ];
+    let mut total = 0.0;
+    for (name, estimate) in estimators {
+        if o.only.as_deref().is_some_and(|only| only != name) {
+            continue;
+        }
+        let started = thread_seconds();
+        let e = estimate().map_err(|e| format!("{name}: {e}"))?;
+        let cpu = thread_seconds() - started;
+        total += cpu;
+        println!("{name:12} {cpu:7.3} CPU s   D = {e}");
+    }
+    println!("{:12} {total:7.3} CPU s", "total");
+    Ok(())
+}
+
 fn main() {
     let run = || -> Result<(), String> {
         let o = options()?;
-        let set = cluster(&o)?;
-        let estimators: [(&str, &Run); 5] = [
-            ("box", &|| BoxCounting::default().estimate(&set)),
-            ("sandbox", &|| Sandbox::default().estimate(&set)),
-            ("correlation", &|| Correlation::default().estimate(&set)),
-            ("gyration", &|| Gyration::default().estimate(&set)),
-            ("mass-radius", &|| MassRadius::default().estimate(&set)),
-        ];
-        let mut total = 0.0;
-        for (name, estimate) in estimators {
-            if o.only.as_deref().is_some_and(|only| only != name) {
-                continue;
-            }
-            let started = thread_seconds();
-            let e = estimate().map_err(|e| format!("{name}: {e}"))?;
-            let cpu = thread_seconds() - started;
-            total += cpu;
-            println!("{name:12} {cpu:7.3} CPU s   D = {e}");
+        match &o.raw3 {
+            Some(path) => time_all(&o, &raw_cluster(path)?),
+            None => time_all(&o, &cluster(&o)?),
         }
-        println!("{:12} {total:7.3} CPU s", "total");
-        Ok(())
     };
     if let Err(e) = run() {
         eprintln!("estimator_speed: {e}");

@@ -111,12 +111,15 @@ pub(crate) fn sample_centres_by<V: Vector>(
     seed: u64,
     reach: impl Fn(V) -> Option<usize>,
 ) -> Result<Centres, FractalError> {
-    let mut candidates: Vec<(usize, usize)> = positions
-        .iter()
-        .enumerate()
-        .filter_map(|(i, &p)| reach(p).map(|k| (i, k)))
-        .collect();
-    let total = candidates.len();
+    // One bit per point marks the candidates: a list of them would take 16 bytes a point.
+    let mut is_candidate = vec![0u64; positions.len().div_ceil(64)];
+    let mut total = 0;
+    for (i, &p) in positions.iter().enumerate() {
+        if reach(p).is_some() {
+            is_candidate[i / 64] |= 1 << (i % 64);
+            total += 1;
+        }
+    }
     if total < MIN_CENTRES {
         return Err(FractalError::TooFewCentres {
             method,
@@ -125,23 +128,55 @@ pub(crate) fn sample_centres_by<V: Vector>(
             radius: bins.edges[0],
         });
     }
-    let population = if count >= total {
-        0.0
+    let candidates = (0..positions.len()).filter(|&i| is_candidate[i / 64] >> (i % 64) & 1 == 1);
+    let (index, population): (Vec<usize>, f64) = if count >= total {
+        (candidates.collect(), 0.0)
     } else {
-        let mut rng = rng::stream(seed, 0);
-        for i in 0..count {
-            let j = rng.random_range(i..total);
-            candidates.swap(i, j);
+        let chosen = partial_shuffle(total, count, seed);
+        let mut index = vec![0; count];
+        let mut by_rank: Vec<usize> = (0..count).collect();
+        by_rank.sort_unstable_by_key(|&k| chosen[k]);
+        let mut wanted = by_rank.iter().peekable();
+        for (rank, i) in candidates.enumerate() {
+            while let Some(&&k) = wanted.peek().filter(|&&&k| chosen[k] == rank) {
+                index[k] = i;
+                wanted.next();
+            }
+            if wanted.peek().is_none() {
+                break;
+            }
         }
-        candidates.truncate(count);
-        (1.0 - count as f64 / total as f64).sqrt()
+        (index, (1.0 - count as f64 / total as f64).sqrt())
     };
-    let (index, reach) = candidates.into_iter().unzip();
+    let reach = index
+        .iter()
+        .map(|&i| reach(positions[i]).unwrap_or(0))
+        .collect();
     Ok(Centres {
         index,
         reach,
         population,
     })
+}
+
+/// The first `count` entries of 0‥`total` after the first `count` steps of a Fisher–Yates
+/// shuffle (step i swaps entry i with a uniform entry of i‥`total`), in O(count) memory:
+/// only the entries a swap has moved are stored.
+fn partial_shuffle(total: usize, count: usize, seed: u64) -> Vec<usize> {
+    let mut rng = rng::stream(seed, 0);
+    let mut moved = std::collections::HashMap::with_capacity(2 * count);
+    (0..count)
+        .map(|i| {
+            let j = rng.random_range(i..total);
+            let at = |k: usize, moved: &std::collections::HashMap<usize, usize>| {
+                moved.get(&k).copied().unwrap_or(k)
+            };
+            let (at_i, at_j) = (at(i, &moved), at(j, &moved));
+            // Entry i is final after its step (later steps swap only entries above it).
+            moved.insert(j, at_i);
+            at_j
+        })
+        .collect()
 }
 
 /// The largest bin k whose ball of radius `edges[k]` around `p` stays inside the set's
@@ -234,6 +269,20 @@ mod tests {
             let d = 0.0091 * f64::from(i);
             let expected = b.edges.iter().position(|&e| d <= e);
             assert_eq!(of(d), expected, "d = {d}");
+        }
+    }
+
+    /// Against the shuffle of a whole list by swaps, with the same random stream.
+    #[test]
+    fn partial_shuffle_is_the_shuffle_of_the_whole_list() {
+        for (total, count, seed) in [(10, 3, 1), (1000, 999, 2), (5000, 64, 3), (9, 9, 4)] {
+            let mut list: Vec<usize> = (0..total).collect();
+            let mut rng = rng::stream(seed, 0);
+            for i in 0..count {
+                let j = rng.random_range(i..total);
+                list.swap(i, j);
+            }
+            assert_eq!(partial_shuffle(total, count, seed), list[..count]);
         }
     }
 }

@@ -15,25 +15,37 @@ use granular_core::Vector;
 
 use crate::radial::Bins;
 
-/// Largest number of points in a leaf.
+/// Largest number of points in a leaf of a tree whose points are copied in tree order.
 const LEAF: usize = 12;
 
-/// One node: a run of points and the box holding them.
+/// Largest number of points in a leaf of a tree read through its index (above
+/// [`COPY_LIMIT`]): leaves gathered point by point cost little more when larger, and the
+/// nodes of 6.4·10⁷ points take a quarter of the memory of leaves of [`LEAF`].
+const LEAF_UNCOPIED: usize = 32;
+
+/// One node: a run of points and the box holding them (indices as `u32`: the tree holds at
+/// most 2³² points, and the nodes are the tree's largest part after the index).
 #[derive(Debug, Clone, Copy)]
 struct Node<V> {
     lo: V,
     hi: V,
-    start: usize,
-    end: usize,
+    start: u32,
+    end: u32,
     /// Index of the right child; the left child follows the node. 0 for a leaf.
-    right: usize,
-    /// Total weight of the node's points (0 if the tree carries no weights).
-    weight: f64,
+    right: u32,
 }
 
 impl<V: Vector> Node<V> {
     fn len(&self) -> usize {
-        self.end - self.start
+        (self.end - self.start) as usize
+    }
+
+    fn range(&self) -> core::ops::Range<usize> {
+        self.start as usize..self.end as usize
+    }
+
+    fn right(&self) -> usize {
+        self.right as usize
     }
 
     fn is_leaf(&self) -> bool {
@@ -57,9 +69,10 @@ impl<V: Vector> Node<V> {
     }
 }
 
-/// What a shell query adds: a whole node, or one point (its place in the tree order).
+/// What a shell query adds: a whole node (its index in the tree), or one point (its place
+/// in the tree order).
 enum Hit<'a, V> {
-    Node(&'a Node<V>),
+    Node(usize, &'a Node<V>),
     Point(usize),
 }
 
@@ -79,6 +92,8 @@ pub(crate) struct KdTree<'a, V> {
     nodes: Vec<Node<V>>,
     /// Point weights in tree order (empty if the tree carries none).
     weights: Vec<f64>,
+    /// Total weight of each node's points (empty if the tree carries no weights).
+    node_weights: Vec<f64>,
 }
 
 impl<'a, V: Vector> KdTree<'a, V> {
@@ -89,18 +104,26 @@ impl<'a, V: Vector> KdTree<'a, V> {
 
     /// The tree, with the points copied in tree order or not.
     fn build(positions: &'a [V], copy: bool) -> Self {
-        let mut nodes = Vec::with_capacity(2 * positions.len() / LEAF + 1);
+        let leaf = if copy { LEAF } else { LEAF_UNCOPIED };
+        // Reserved to the exact bound: growing the vector would hold two copies at once.
+        let mut nodes = Vec::with_capacity(node_bound(positions.len(), leaf));
         let (points, index) = if copy {
             let mut items: Vec<(V, u32)> = positions
                 .iter()
                 .enumerate()
                 .map(|(i, &p)| (p, i as u32))
                 .collect();
-            split(&mut items, &|t: &(V, u32)| t.0, 0, &mut nodes);
+            split(&mut items, &|t: &(V, u32)| t.0, leaf, 0, &mut nodes);
             items.into_iter().unzip()
         } else {
             let mut index: Vec<u32> = (0..positions.len() as u32).collect();
-            split(&mut index, &|&j: &u32| positions[j as usize], 0, &mut nodes);
+            split(
+                &mut index,
+                &|&j: &u32| positions[j as usize],
+                leaf,
+                0,
+                &mut nodes,
+            );
             (Vec::new(), index)
         };
         Self {
@@ -109,6 +132,7 @@ impl<'a, V: Vector> KdTree<'a, V> {
             index,
             nodes,
             weights: Vec::new(),
+            node_weights: Vec::new(),
         }
     }
 
@@ -118,13 +142,13 @@ impl<'a, V: Vector> KdTree<'a, V> {
         if self.points.is_empty() {
             buffer.clear();
             buffer.extend(
-                self.index[node.start..node.end]
+                self.index[node.range()]
                     .iter()
                     .map(|&j| self.positions[j as usize]),
             );
             buffer
         } else {
-            &self.points[node.start..node.end]
+            &self.points[node.range()]
         }
     }
 
@@ -133,12 +157,13 @@ impl<'a, V: Vector> KdTree<'a, V> {
     pub fn weighted(positions: &'a [V], weights: &[f64]) -> Self {
         let mut tree = Self::new(positions);
         tree.weights = tree.index.iter().map(|&j| weights[j as usize]).collect();
+        tree.node_weights = vec![0.0; tree.nodes.len()];
         for i in (0..tree.nodes.len()).rev() {
             let node = tree.nodes[i];
-            tree.nodes[i].weight = if node.is_leaf() {
-                tree.weights[node.start..node.end].iter().sum()
+            tree.node_weights[i] = if node.is_leaf() {
+                tree.weights[node.range()].iter().sum()
             } else {
-                tree.nodes[i + 1].weight + tree.nodes[node.right].weight
+                tree.node_weights[i + 1] + tree.node_weights[node.right()]
             };
         }
         tree
@@ -149,7 +174,7 @@ impl<'a, V: Vector> KdTree<'a, V> {
     pub fn shell_counts(&self, c: V, bins: &Bins, last: usize, hist: &mut [u64]) {
         self.shells(c, bins, last, |k, hit| {
             hist[k] += match hit {
-                Hit::Node(node) => node.len() as u64,
+                Hit::Node(_, node) => node.len() as u64,
                 Hit::Point(_) => 1,
             };
         });
@@ -159,7 +184,7 @@ impl<'a, V: Vector> KdTree<'a, V> {
     pub fn shell_weights(&self, c: V, bins: &Bins, last: usize, hist: &mut [f64]) {
         self.shells(c, bins, last, |k, hit| {
             hist[k] += match hit {
-                Hit::Node(node) => node.weight,
+                Hit::Node(i, _) => self.node_weights[i],
                 Hit::Point(i) => self.weights[i],
             };
         });
@@ -181,18 +206,18 @@ impl<'a, V: Vector> KdTree<'a, V> {
                 && let (Some(a), Some(b)) = (bins.of(near), bins.of(far))
                 && a == b
             {
-                add(a, Hit::Node(node));
+                add(a, Hit::Node(i, node));
             } else if node.is_leaf() {
                 for (k, &p) in self.run(node, &mut buffer).iter().enumerate() {
                     let d2 = (p - c).length_squared();
                     if d2 <= outer
                         && let Some(b) = bins.of(d2)
                     {
-                        add(b, Hit::Point(node.start + k));
+                        add(b, Hit::Point(node.start as usize + k));
                     }
                 }
             } else {
-                stack.push(node.right);
+                stack.push(node.right());
                 stack.push(i + 1);
             }
         }
@@ -216,14 +241,14 @@ impl<'a, V: Vector> KdTree<'a, V> {
                 continue;
             }
             if node.is_leaf() {
-                for (k, &p) in (node.start..).zip(self.run(node, &mut buffer)) {
+                for (k, &p) in (node.start as usize..).zip(self.run(node, &mut buffer)) {
                     let d2 = (p - c).length_squared();
                     if d2 > inner && d2 <= outer {
                         f(self.index[k] as usize, d2, self.weights[k]);
                     }
                 }
             } else {
-                stack.push(node.right);
+                stack.push(node.right());
                 stack.push(i + 1);
             }
         }
@@ -235,6 +260,7 @@ impl<'a, V: Vector> KdTree<'a, V> {
         let outer = bins.squared[last];
         // Whole node pairs by shell; point pairs by edge, cumulatively (d² ≤ edge²).
         let mut nodes = vec![0u64; last + 1];
+        let shell = |d2: f64| if d2 <= outer { bins.of(d2) } else { None };
         let mut within = PairTally::new(&bins.squared[..=last]);
         let (mut run_a, mut run_b) = (Vec::new(), Vec::new());
         let mut stack = vec![(0usize, 0usize)];
@@ -244,48 +270,59 @@ impl<'a, V: Vector> KdTree<'a, V> {
             if near > outer {
                 continue;
             }
-            if far <= outer
-                && let (Some(x), Some(y)) = (bins.of(near), bins.of(far))
-                && x == y
-            {
+            let (first, beyond) = (shell(near).unwrap_or(0), shell(far));
+            if beyond == Some(first) {
                 let n = if i == j {
                     a.len() * (a.len() - 1) / 2
                 } else {
                     a.len() * b.len()
                 };
-                nodes[x] += n as u64;
+                nodes[first] += n as u64;
             } else if a.is_leaf() && b.is_leaf() {
                 let others = self.run(b, &mut run_b);
+                within.start(first, beyond.unwrap_or(last + 1));
                 for (k, &p) in self.run(a, &mut run_a).iter().enumerate() {
                     within.add(p, if i == j { &others[k + 1..] } else { others });
                 }
+                within.finish();
             } else if i == j {
                 stack.push((i + 1, i + 1));
-                stack.push((a.right, a.right));
-                stack.push((i + 1, a.right));
+                stack.push((a.right(), a.right()));
+                stack.push((i + 1, a.right()));
             } else if b.is_leaf() || (!a.is_leaf() && a.len() >= b.len()) {
                 stack.push((i + 1, j));
-                stack.push((a.right, j));
+                stack.push((a.right(), j));
             } else {
                 stack.push((i, j + 1));
-                stack.push((i, b.right));
+                stack.push((i, b.right()));
             }
         }
-        let mut inner = 0;
+        let (mut inner, mut all) = (0, 0);
         for (k, (&n, &w)) in nodes.iter().zip(&within.cumulative).enumerate() {
-            pairs[k] += 2.0 * (n + w - inner) as f64;
-            inner = w;
+            // Pairs of leaf pairs that lie wholly within edge k, tallied once at the first.
+            all += within.wholly_within[k];
+            pairs[k] += 2.0 * (n + w + all - inner) as f64;
+            inner = w + all;
         }
     }
 }
 
-/// Point pairs counted by edge: `cumulative[k]` pairs with d² ≤ `squared[k]`. Comparing
-/// each d² with every edge has no data-dependent branch, which makes it faster than a shell
-/// lookup per pair for the few shells counted exactly.
+/// Point pairs of leaf pairs counted by edge, cumulatively. A leaf pair whose squared
+/// distances all lie in shells `first` ..= `beyond` (its bounds' shells; `beyond` past the
+/// last edge if its far bound is) is compared only with the edges between: below edge
+/// `first` it has no pair, and from edge `beyond` on it has all of them, tallied once in
+/// `wholly_within[beyond]`. Comparing each d² with those few edges has no data-dependent
+/// branch, which makes it faster than a shell lookup per pair.
 struct PairTally<'a> {
     squared: &'a [f64],
+    /// `cumulative[k]`: pairs with d² ≤ `squared[k]` compared with edge k.
     cumulative: Vec<u64>,
+    /// `wholly_within[k]`: pairs of the leaf pairs all within edge k but not edge k − 1.
+    wholly_within: Vec<u64>,
+    /// The squared distances of the current leaf pair.
     d2: Vec<f64>,
+    first: usize,
+    beyond: usize,
 }
 
 impl<'a> PairTally<'a> {
@@ -293,27 +330,73 @@ impl<'a> PairTally<'a> {
         Self {
             squared,
             cumulative: vec![0; squared.len()],
-            d2: Vec::with_capacity(LEAF),
+            wholly_within: vec![0; squared.len()],
+            d2: Vec::with_capacity(LEAF_UNCOPIED * LEAF_UNCOPIED),
+            first: 0,
+            beyond: 0,
         }
     }
 
-    /// Tallies the pairs of `p` with each of `others`.
+    /// Starts a leaf pair whose d² lie in shells `first` ..= `beyond`.
+    #[inline]
+    fn start(&mut self, first: usize, beyond: usize) {
+        self.d2.clear();
+        (self.first, self.beyond) = (first, beyond);
+    }
+
+    /// Adds the pairs of `p` with each of `others` to the leaf pair.
     #[inline]
     fn add<V: Vector>(&mut self, p: V, others: &[V]) {
-        self.d2.clear();
         self.d2
             .extend(others.iter().map(|&q| (p - q).length_squared()));
-        for (c, &edge) in self.cumulative.iter_mut().zip(self.squared) {
+    }
+
+    /// Tallies the leaf pair.
+    #[inline]
+    fn finish(&mut self) {
+        let compared = self.first..self.beyond.min(self.squared.len());
+        for (c, &edge) in self.cumulative[compared.clone()]
+            .iter_mut()
+            .zip(&self.squared[compared])
+        {
             *c += self.d2.iter().map(|&d| u64::from(d <= edge)).sum::<u64>();
+        }
+        if let Some(w) = self.wholly_within.get_mut(self.beyond) {
+            *w += self.d2.len() as u64;
         }
     }
 }
 
+/// The number of nodes of a tree of `n` points with leaves of at most `leaf` points if
+/// every split happens (a split stops early only where all points coincide on its axis).
+fn node_bound(n: usize, leaf: usize) -> usize {
+    // Halving sizes n/2^k leave at most two distinct sizes per level, ⌊m/2⌋ and ⌈m/2⌉.
+    let mut level = vec![(n, 1usize)];
+    let mut total = 0;
+    while !level.is_empty() {
+        let mut next: Vec<(usize, usize)> = Vec::with_capacity(2);
+        for (m, copies) in level {
+            total += copies;
+            if m > leaf {
+                for half in [m / 2, m - m / 2] {
+                    match next.iter_mut().find(|(size, _)| *size == half) {
+                        Some((_, c)) => *c += copies,
+                        None => next.push((half, copies)),
+                    }
+                }
+            }
+        }
+        level = next;
+    }
+    total
+}
+
 /// Builds the subtree of `items` (which start at `offset` in the tree order, `at` giving an
-/// item's position) into `nodes`.
+/// item's position) into `nodes`, with leaves of at most `leaf` points.
 fn split<V: Vector, T>(
     items: &mut [T],
     at: &impl Fn(&T) -> V,
+    leaf: usize,
     offset: usize,
     nodes: &mut Vec<Node<V>>,
 ) {
@@ -325,24 +408,23 @@ fn split<V: Vector, T>(
     nodes.push(Node {
         lo,
         hi,
-        start: offset,
-        end: offset + items.len(),
+        start: offset as u32,
+        end: (offset + items.len()) as u32,
         right: 0,
-        weight: 0.0,
     });
     let extent = hi - lo;
     let axis = (0..V::DIM)
         .max_by(|&a, &b| extent.get(a).total_cmp(&extent.get(b)))
         .unwrap_or(0);
-    if items.len() <= LEAF || extent.get(axis) <= 0.0 {
+    if items.len() <= leaf || extent.get(axis) <= 0.0 {
         return;
     }
     let mid = items.len() / 2;
     items.select_nth_unstable_by(mid, |x, y| at(x).get(axis).total_cmp(&at(y).get(axis)));
     let (left, right) = items.split_at_mut(mid);
-    split(left, at, offset, nodes);
-    nodes[here].right = nodes.len();
-    split(right, at, offset + mid, nodes);
+    split(left, at, leaf, offset, nodes);
+    nodes[here].right = nodes.len() as u32;
+    split(right, at, leaf, offset + mid, nodes);
 }
 
 #[cfg(test)]
@@ -413,6 +495,21 @@ mod tests {
                 }
             }
             prop_assert_eq!(got, want);
+        }
+    }
+
+    /// The reserved bound against the nodes a tree of distinct points builds.
+    #[test]
+    fn node_bound_is_the_node_count_of_distinct_points() {
+        for n in [1, 12, 13, 100, 1000, 4097] {
+            let points: Vec<DVec2> = (0..n)
+                .map(|i| DVec2::new(f64::from(i), f64::from(i * 7 % 13)))
+                .collect();
+            for copy in [true, false] {
+                let tree = KdTree::build(&points, copy);
+                let leaf = if copy { LEAF } else { LEAF_UNCOPIED };
+                assert_eq!(tree.nodes.len(), node_bound(n as usize, leaf), "{n} {copy}");
+            }
         }
     }
 
