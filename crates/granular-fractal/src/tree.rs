@@ -202,9 +202,10 @@ impl<'a, V: Vector> KdTree<'a, V> {
             if near > outer {
                 continue;
             }
+            // far ≥ near lies in near's shell a exactly when far ≤ r_a²: one lookup a node.
             if far <= outer
-                && let (Some(a), Some(b)) = (bins.of(near), bins.of(far))
-                && a == b
+                && let Some(a) = bins.of(near)
+                && far <= bins.squared[a]
             {
                 add(a, Hit::Node(i, node));
             } else if node.is_leaf() {
@@ -270,8 +271,8 @@ impl<'a, V: Vector> KdTree<'a, V> {
             if near > outer {
                 continue;
             }
-            let (first, beyond) = (shell(near).unwrap_or(0), shell(far));
-            if beyond == Some(first) {
+            let first = shell(near).unwrap_or(0);
+            if far <= bins.squared[first] {
                 let n = if i == j {
                     a.len() * (a.len() - 1) / 2
                 } else {
@@ -280,7 +281,7 @@ impl<'a, V: Vector> KdTree<'a, V> {
                 nodes[first] += n as u64;
             } else if a.is_leaf() && b.is_leaf() {
                 let others = self.run(b, &mut run_b);
-                within.start(first, beyond.unwrap_or(last + 1));
+                within.start(first, shell(far).unwrap_or(last + 1));
                 for (k, &p) in self.run(a, &mut run_a).iter().enumerate() {
                     within.add(p, if i == j { &others[k + 1..] } else { others });
                 }
