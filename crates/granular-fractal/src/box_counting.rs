@@ -362,7 +362,7 @@ impl<V: Vector> Grid<V> {
 /// sides `extent`; with a `radius` a box counts if a ball of that radius reaches into it.
 ///
 /// # Errors
-/// A grid of 2⁶⁴ − 1 boxes or more.
+/// A grid of 2⁶⁴ − 1 boxes or more, or of 2⁶³ or more along an axis.
 pub(crate) fn shifted_grid_counts<V: Vector>(
     points: &[V],
     extent: V,
@@ -429,7 +429,7 @@ pub(crate) struct Layout {
 }
 
 impl Layout {
-    /// `None` if the grid has 2^64 − 1 boxes or more.
+    /// `None` if the grid has 2^64 − 1 boxes or more, or 2^63 or more along an axis.
     pub fn new<V: Vector>(ell: f64, extent: V, shift: [f64; 3]) -> Option<Self> {
         let mut n = [1u64; 3];
         let mut stride = [0u64; 3];
@@ -438,7 +438,8 @@ impl Layout {
             // Boxes covering [−shift·ℓ, extent]; the slack keeps a box side that divides the
             // extent from adding a row for the points on the far face (the last box is closed).
             let k = (extent.get(a) / ell + shift[a] - 1e-9).ceil().max(1.0);
-            if k >= u64::MAX as f64 {
+            // Below 2⁶³ boxes per axis, so that `index` may cast through `i64`.
+            if k >= i64::MAX as f64 {
                 return None;
             }
             n[a] = k as u64;
@@ -457,10 +458,14 @@ impl Layout {
 
     /// The box index along axis `a` of coordinate `x`: ⌊x/ℓ + shift⌋, clamped to the grid.
     /// The saturating cast is that floor clamped below at 0 (and NaN to 0) without the call
-    /// into libm that `f64::floor` is on targets without SSE4.1.
+    /// into libm that `f64::floor` is on targets without SSE4.1; a cast to `i64` is one
+    /// instruction where one to `u64` is several, and clamped at 0 it is the same index.
     #[inline]
     pub fn index(&self, a: usize, x: f64) -> u64 {
-        ((x * self.inv + self.shift[a]) as u64).min(self.n[a] - 1)
+        ((x * self.inv + self.shift[a]) as i64)
+            .max(0)
+            .cast_unsigned()
+            .min(self.n[a] - 1)
     }
 
     /// The dense key of the box holding `p` (relative to the grid's corner).
