@@ -20,6 +20,8 @@ const SPACING: f64 = 1.12;
 const FALL: f64 = 8.0;
 /// Thickness of the floor blocks.
 const FLOOR: f64 = 1.0;
+/// Blocks of the steady window whose rates give the rate's error.
+pub const BLOCKS: usize = 8;
 
 /// The contact-dynamics engine of both silo scenes.
 pub type Silo = ContactDynamics<DVec2, Spinning, NewtonCoulomb>;
@@ -122,24 +124,36 @@ impl Discharge {
         count as f64 / (b - a)
     }
 
-    /// The steady rate W over the window, and its error: half the difference of the rates
-    /// of the window's two halves (the standard error of a mean of two, which also catches
-    /// a drift of the rate across the window).
+    /// The steady rate W over the window and its statistical error: the standard error of
+    /// the mean of the rates of `BLOCKS` equal blocks of the window (which also catches a
+    /// drift across it), floored at the counting error √N / T of the N exits in the window
+    /// of length T (so a run of identical blocks does not weigh infinitely).
     #[must_use]
     pub fn rate(&self) -> (f64, f64) {
-        let (first, second) = self.halves();
-        (
-            self.rate_in(self.window.0, self.window.1),
-            0.5 * (first - second).abs(),
-        )
+        let (a, b) = self.window;
+        let w = self.rate_in(a, b);
+        let counting = (w / (b - a)).sqrt();
+        (w, self.block_error().max(counting))
     }
 
-    /// The rates of the window's first and second halves.
+    /// The standard error of the mean of the `BLOCKS` block rates, √(Σ (w_i − w̄)² / (n (n − 1))).
     #[must_use]
-    pub fn halves(&self) -> (f64, f64) {
+    pub fn block_error(&self) -> f64 {
+        let rates = self.block_rates();
+        let n = rates.len() as f64;
+        let mean = rates.iter().sum::<f64>() / n;
+        let ss: f64 = rates.iter().map(|r| (r - mean).powi(2)).sum();
+        (ss / (n * (n - 1.0))).sqrt()
+    }
+
+    /// The rates of the window's `BLOCKS` equal blocks, in time order.
+    #[must_use]
+    pub fn block_rates(&self) -> Vec<f64> {
         let (a, b) = self.window;
-        let mid = 0.5 * (a + b);
-        (self.rate_in(a, mid), self.rate_in(mid, b))
+        let edge = |i: usize| a + (b - a) * i as f64 / BLOCKS as f64;
+        (0..BLOCKS)
+            .map(|i| self.rate_in(edge(i), edge(i + 1)))
+            .collect()
     }
 
     /// The longest interval without an exit inside the window (a clog shows as one).

@@ -118,53 +118,145 @@ impl Beverloo {
     }
 }
 
-/// Beverloo's law with C, k and the exponent all free: for each k on a grid of 2000 points
-/// in [−3, D_min − 0.05] the weighted straight line of ln W against ln(D − k) gives C(k),
-/// b(k) and χ²(k); the fit is the k of least χ².
+/// Beverloo's law W = C (D − k d)^b with C, k and the exponent b all free.
+///
+/// The minimum of χ² over (C, k, b): for each k on a grid of 2000 points in
+/// [−3, D_min − 0.05] the weighted straight line of ln W against ln(D − k) gives C(k), b(k)
+/// and χ²(k) (the profile over k); the fit is the k of least χ². The statistical errors are
+/// the full covariance of (ln C, k, b) at the minimum, (Jᵀ Σ⁻¹ J)⁻¹, scaled by the reduced
+/// χ² when it exceeds 1; the systematic error of b is the fit-range family's: the largest
+/// change of b when the smallest or the largest orifice is left out.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct FreeBeverloo {
+    /// The prefactor C.
+    pub c: f64,
+    /// Standard error of C.
+    pub c_error: f64,
     /// k of least χ².
     pub k: f64,
-    /// The exponent there.
+    /// Standard error of k.
+    pub k_error: f64,
+    /// The exponent b there.
     pub exponent: f64,
-    /// Its error: the log fit's at that k and, in quadrature, the largest change of b over
-    /// the k whose χ² is within max(1, χ²_min/(n − 3)) of the minimum (the profile interval).
-    pub exponent_error: f64,
+    /// Its statistical error (the covariance's, scaled as above).
+    pub exponent_stat: f64,
+    /// Its systematic error: the largest |Δb| of the fits without the smallest or without
+    /// the largest orifice (0 with fewer than 5 widths, where a dropped fit has no freedom).
+    pub exponent_sys: f64,
+    /// χ² at the minimum.
+    pub chi2: f64,
+    /// Degrees of freedom, n − 3.
+    pub dof: usize,
 }
 
 impl FreeBeverloo {
-    /// `None` for fewer than 4 widths (three parameters) or a rate that is not positive.
+    /// `None` for fewer than 4 widths (three parameters), a rate that is not positive or
+    /// an error that is not positive.
     #[must_use]
     pub fn fit(d: &[f64], w: &[f64], sigma: &[f64]) -> Option<Self> {
-        if d.len() < 4 || w.iter().any(|w| w.is_nan() || *w <= 0.0) {
+        let mut fit = Self::fit_once(d, w, sigma)?;
+        if d.len() >= 5 {
+            let mut order: Vec<usize> = (0..d.len()).collect();
+            order.sort_by(|&i, &j| d[i].total_cmp(&d[j]));
+            let without = |skip: usize| {
+                let keep: Vec<usize> = order.iter().copied().filter(|&i| i != skip).collect();
+                let pick = |v: &[f64]| keep.iter().map(|&i| v[i]).collect::<Vec<f64>>();
+                Self::fit_once(&pick(d), &pick(w), &pick(sigma))
+            };
+            fit.exponent_sys = [order[0], order[d.len() - 1]]
+                .into_iter()
+                .filter_map(without)
+                .map(|f| (f.exponent - fit.exponent).abs())
+                .fold(0.0, f64::max);
+        }
+        Some(fit)
+    }
+
+    /// The fit without its systematic part.
+    fn fit_once(d: &[f64], w: &[f64], sigma: &[f64]) -> Option<Self> {
+        let n = d.len();
+        if n < 4 || w.len() != n || w.iter().any(|w| w.is_nan() || *w <= 0.0) {
             return None;
         }
         let d_min = d.iter().copied().fold(f64::INFINITY, f64::min);
         let (lo, hi) = (-3.0, d_min - 0.05);
-        let profile: Vec<(f64, f64, f64, f64)> = (0..2000)
+        let (k, line, chi2) = (0..2000)
             .map(|i| lo + (hi - lo) * f64::from(i) / 1999.0)
             .filter_map(|k| {
-                let (b, stat, chi2) = log_fit(d, w, sigma, k)?;
-                Some((k, b, stat, chi2))
+                let (line, chi2) = log_line(d, w, sigma, k)?;
+                Some((k, line, chi2))
+            })
+            .min_by(|a, b| a.2.total_cmp(&b.2))?;
+        let (ln_c, b) = (line.intercept, line.slope);
+        // Model ln W = ln C + b ln(D − k): rows ∂/∂(ln C, k, b) = (1, −b/(D − k), ln(D − k)),
+        // each over the error of ln W, σ/W.
+        let rows: Vec<[f64; 3]> = (0..n)
+            .map(|i| {
+                let s = sigma[i] / w[i];
+                [1.0 / s, -b / (d[i] - k) / s, (d[i] - k).ln() / s]
             })
             .collect();
-        let &(k, exponent, stat, chi2) = profile.iter().min_by(|a, b| a.3.total_cmp(&b.3))?;
-        let allowance = (chi2 / (d.len() - 3) as f64).max(1.0);
-        let spread = profile
-            .iter()
-            .filter(|p| p.3 <= chi2 + allowance)
-            .map(|p| (p.1 - exponent).abs())
-            .fold(0.0, f64::max);
+        let mut normal = [[0.0; 3]; 3];
+        for r in &rows {
+            for (p, row) in normal.iter_mut().enumerate() {
+                for (q, x) in row.iter_mut().enumerate() {
+                    *x += r[p] * r[q];
+                }
+            }
+        }
+        let cov = inverse3(&normal)?;
+        let scale = (chi2 / (n - 3) as f64).max(1.0);
+        let c = ln_c.exp();
         Some(Self {
+            c,
+            c_error: c * (scale * cov[0][0]).sqrt(),
             k,
-            exponent,
-            exponent_error: stat.hypot(spread),
+            k_error: (scale * cov[1][1]).sqrt(),
+            exponent: b,
+            exponent_stat: (scale * cov[2][2]).sqrt(),
+            exponent_sys: 0.0,
+            chi2,
+            dof: n - 3,
         })
+    }
+
+    /// The exponent's error, statistical and systematic in quadrature.
+    #[must_use]
+    pub fn exponent_error(&self) -> f64 {
+        self.exponent_stat.hypot(self.exponent_sys)
+    }
+
+    /// The fitted law at orifice width `d`.
+    #[must_use]
+    pub fn rate(&self, d: f64) -> f64 {
+        self.c * (d - self.k).max(0.0).powf(self.exponent)
     }
 }
 
-/// The slope b of ln W against ln(D − k), its standard error, and the fit's χ².
-fn log_fit(d: &[f64], w: &[f64], sigma: &[f64], k: f64) -> Option<(f64, f64, f64)> {
+/// The inverse of a symmetric positive definite 3×3 matrix by cofactors; `None` if it is
+/// singular.
+fn inverse3(m: &[[f64; 3]; 3]) -> Option<[[f64; 3]; 3]> {
+    let cof = |i: usize, j: usize| {
+        let (r0, r1) = ((i + 1) % 3, (i + 2) % 3);
+        let (c0, c1) = ((j + 1) % 3, (j + 2) % 3);
+        m[r0][c0] * m[r1][c1] - m[r0][c1] * m[r1][c0]
+    };
+    let det: f64 = (0..3).map(|j| m[0][j] * cof(0, j)).sum();
+    if !(det.is_finite() && det > 0.0) {
+        return None;
+    }
+    let mut inv = [[0.0; 3]; 3];
+    for (i, row) in inv.iter_mut().enumerate() {
+        for (j, x) in row.iter_mut().enumerate() {
+            // (A⁻¹)_ij = C_ji / det; the cyclic cofactors carry their signs.
+            *x = cof(j, i) / det;
+        }
+    }
+    Some(inv)
+}
+
+/// The weighted line of ln W against ln(D − k), and its χ².
+fn log_line(d: &[f64], w: &[f64], sigma: &[f64], k: f64) -> Option<(Line, f64)> {
     if d.iter().any(|d| d.is_nan() || *d <= k) {
         return None;
     }
@@ -175,7 +267,7 @@ fn log_fit(d: &[f64], w: &[f64], sigma: &[f64], k: f64) -> Option<(f64, f64, f64
     let chi2 = (0..x.len())
         .map(|i| ((y[i] - line.intercept - line.slope * x[i]) / s[i]).powi(2))
         .sum();
-    Some((line.slope, line.var_slope.sqrt(), chi2))
+    Some((line, chi2))
 }
 
 /// The slope b of ln W against ln(D − k), with its standard error.
@@ -292,6 +384,7 @@ fn golden_min(f: impl Fn(f64) -> f64, mut lo: f64, mut hi: f64) -> f64 {
 #[cfg(test)]
 mod tests {
     use super::*;
+    use granular::core::rand::RngExt as _;
 
     #[test]
     fn beverloo_fit_recovers_the_law_it_was_given() {
@@ -314,22 +407,86 @@ mod tests {
     #[test]
     fn a_law_of_another_power_shows_in_the_free_fit_only() {
         // W = (D − 1)^2: the b = 3/2 fit misplaces k, and the exponent refitted at that k
-        // is far from 3/2, so the exponent check can fail.
+        // comes back close to 3/2 (1.52 here): the two-step fit cannot tell the power.
         let d = [4.0, 5.5, 7.0, 9.0, 12.0];
         let w: Vec<f64> = d.iter().map(|d: &f64| (d - 1.0).powi(2)).collect();
         let s: Vec<f64> = w.iter().map(|w| 0.01 * w).collect();
-        // The two-step fit with b = 3/2 fixed first moves k until the refitted exponent is
-        // close to 3/2 again (1.52 here): it cannot tell the power, which is why the scene
-        // also fits all three parameters.
         let fit = Beverloo::fit(&d, &w, &s).unwrap();
         assert!((fit.exponent - 1.5).abs() < 0.1, "{fit:?}");
+        // The free fit finds the power and k (to the k grid's step, 0.004, in k).
         let free = FreeBeverloo::fit(&d, &w, &s).unwrap();
         assert!((free.exponent - 2.0).abs() < 0.01, "{free:?}");
         assert!((free.k - 1.0).abs() < 0.01, "{free:?}");
+        assert!((free.c - 1.0).abs() < 0.01, "{free:?}");
         // And the 3/2 law back from the free fit.
         let w: Vec<f64> = d.iter().map(|d: &f64| 2.0 * (d - 1.4).powf(1.5)).collect();
         let free = FreeBeverloo::fit(&d, &w, &s).unwrap();
         assert!((free.exponent - 1.5).abs() < 0.01, "{free:?}");
+        assert!((free.c - 2.0).abs() < 0.02, "{free:?}");
+    }
+
+    /// The orifices and steady windows of the documented large run (docs/scenes/silo.md).
+    const ORIFICES: [f64; 7] = [4.0, 5.0, 6.5, 8.5, 10.5, 13.0, 16.0];
+    const WINDOWS: [f64; 7] = [70.0, 60.0, 16.0, 14.0, 12.0, 12.0, 12.0];
+
+    /// Noisy rates of W = c (D − k)^b at `ORIFICES`: Gaussian noise of the counting error
+    /// √(W/T) of each window (the error level of the large run), and that error.
+    fn noisy(c: f64, k: f64, b: f64, seed: u64) -> (Vec<f64>, Vec<f64>) {
+        let mut r = granular::core::rng::stream(seed, 7);
+        ORIFICES
+            .iter()
+            .zip(WINDOWS)
+            .map(|(d, t)| {
+                let w = c * (d - k).powf(b);
+                let sigma = (w / t).sqrt();
+                // Box–Muller: a standard normal from two uniforms in (0, 1].
+                let (u1, u2) = (1.0 - r.random::<f64>(), r.random::<f64>());
+                let z = (-2.0 * u1.ln()).sqrt() * (std::f64::consts::TAU * u2).cos();
+                (w + sigma * z, sigma)
+            })
+            .unzip()
+    }
+
+    /// 32 noisy replicas of each law: every fitted b, k, C within 4 of their stated
+    /// errors (a 4σ miss has probability 6·10⁻⁵), the share of b within 1σ near 68 %
+    /// (binomial standard deviation 8 % for 32: [0.5, 0.85] is ±2σ), the mean b within 0.09
+    /// of the truth (σ_b ≈ 0.12 and 0.16 for the two laws at this error level, so the mean
+    /// of 32 has ≤ 0.028: 3σ), and the two powers told apart: the other power more than
+    /// 2σ_b from the fitted b in at least 24 of the 32 replicas (b − b_other is 4.3σ for
+    /// the 3/2 law and 3.2σ for the power-2 law, so 1 % and 12 % fail: 28 ± 1.8 pass).
+    #[test]
+    fn the_free_fit_recovers_and_tells_apart_the_powers_at_the_large_runs_errors() {
+        for (c, k, b, other) in [(1.23, 2.0, 1.5, 2.0), (0.4, 1.0, 2.0, 1.5)] {
+            let (mut within, mut apart, mut sum) = (0u32, 0, 0.0);
+            for seed in 0..32 {
+                let (w, s) = noisy(c, k, b, seed);
+                let f = FreeBeverloo::fit(&ORIFICES, &w, &s).unwrap();
+                assert!(f.exponent_stat > 0.0 && f.exponent_stat < 0.25, "{f:?}");
+                assert!((f.exponent - b).abs() < 4.0 * f.exponent_stat, "{b}: {f:?}");
+                assert!((f.k - k).abs() < 4.0 * f.k_error, "{k}: {f:?}");
+                assert!((f.c - c).abs() < 4.0 * f.c_error, "{c}: {f:?}");
+                within += u32::from((f.exponent - b).abs() < f.exponent_stat);
+                apart += usize::from((f.exponent - other).abs() > 2.0 * f.exponent_stat);
+                sum += f.exponent;
+            }
+            let share = f64::from(within) / 32.0;
+            assert!((0.5..=0.85).contains(&share), "b = {b}: {share}");
+            assert!(apart >= 24, "b = {b}: {apart} of 32 reject {other}");
+            assert!((sum / 32.0 - b).abs() < 0.09, "b = {b}: {}", sum / 32.0);
+        }
+    }
+
+    #[test]
+    fn the_inverse_of_a_3x3_matrix_times_the_matrix_is_the_identity() {
+        let m = [[4.0, 1.0, 0.5], [1.0, 3.0, 0.2], [0.5, 0.2, 2.0]];
+        let inv = inverse3(&m).unwrap();
+        for (i, row) in m.iter().enumerate() {
+            for j in 0..3 {
+                let p: f64 = row.iter().zip(&inv).map(|(a, r)| a * r[j]).sum();
+                let id = if i == j { 1.0 } else { 0.0 };
+                assert!((p - id).abs() < 1e-14, "{i}{j}: {p}");
+            }
+        }
     }
 
     #[test]

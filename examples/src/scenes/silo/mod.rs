@@ -12,11 +12,13 @@
 //!   the orifice falls 8 d and re-enters at the top of the silo, so the head stays constant
 //!   (the standard way to hold a Beverloo measurement steady). W is the number of disk
 //!   centres that cross the floor level downwards per unit time over the steady window
-//!   [`transient`, `transient + window`]; its error is half the difference of the two
-//!   halves' rates. The rates at the orifice widths are fitted by W = C (D − k d)^{3/2}
-//!   (W^{2/3} linear in D gives C and k), and the exponent separately by ln W against
-//!   ln(D − k d) with k fixed at that value; its error is the log fit's plus, in
-//!   quadrature, the change of b when k moves by its error.
+//!   [`transient`, `transient + window`]; its error is the standard error of the mean of
+//!   the rates of 8 blocks of the window, floored at the counting error √N / T. The rates
+//!   of the orifices from `fit_from` up are fitted by W = C (D − k d)^b with C, k and b all
+//!   free (the profile of χ² over k, the covariance at its minimum, and the change of b
+//!   when the smallest or the largest orifice is left out as its systematic part), and, as
+//!   a secondary line, with b = 3/2 fixed first and then refitted at that k. Orifices run
+//!   as separate processes are fitted together with `rates` (their `rates.csv` files).
 //! - **Janssen.** Columns `janssen_width` wide with a closed floor are released from a
 //!   loose lattice at several fill heights onto a floor that recedes at 10⁻³ √(g d), so
 //!   that the grains slide down the walls and the wall friction is fully mobilised
@@ -29,12 +31,14 @@
 mod discharge;
 pub mod fit;
 mod janssen;
+mod rates;
 
 use std::fmt::Write as _;
 use std::path::Path;
 
 pub use discharge::{Discharge, RADII, discharge, silo};
 pub use janssen::{Column, column, disks_for};
+pub use rates::Rate;
 
 use super::timing::cpu_seconds;
 use crate::Report;
@@ -83,6 +87,17 @@ pub struct Options {
     /// Seed of the radii and the lattice jitter.
     #[arg(long, default_value_t = Options::default().seed)]
     pub seed: u64,
+    /// Smallest orifice width that enters the Beverloo fits, in d (the rates below it are
+    /// still measured and listed).
+    #[arg(long, default_value_t = Options::default().fit_from)]
+    pub fit_from: f64,
+    /// Fit the rates of these `rates.csv` files (comma-separated, from earlier runs, one
+    /// orifice or more each) instead of running the discharges.
+    #[arg(long, value_delimiter = ',')]
+    pub rates: Vec<std::path::PathBuf>,
+    /// Skip the Janssen columns.
+    #[arg(long)]
+    pub no_janssen: bool,
 }
 
 impl Default for Options {
@@ -101,6 +116,9 @@ impl Default for Options {
             janssen_heights: vec![8.0, 16.0, 32.0, 48.0, 72.0],
             t_settle: 20.0,
             seed: 1,
+            fit_from: 0.0,
+            rates: Vec::new(),
+            no_janssen: false,
         }
     }
 }
@@ -124,6 +142,9 @@ impl Options {
         positive("window", self.window)?;
         positive("janssen-width", self.janssen_width)?;
         positive("t-settle", self.t_settle)?;
+        if !self.fit_from.is_finite() {
+            return Err(format!("--fit-from must be finite, not {}", self.fit_from));
+        }
         if !(self.transient.is_finite() && self.transient >= 0.0) {
             return Err(format!("--transient must be ≥ 0, not {}", self.transient));
         }
@@ -147,19 +168,25 @@ impl Options {
 /// `beverloo.svg`, `janssen.svg`, `rates.csv` and `columns.csv` into `out`.
 ///
 /// # Errors
-/// Invalid options (as the engine's errors), or a file that cannot be written.
+/// Invalid options (as the engine's errors), or a file that cannot be read or written.
 pub fn run(o: &Options, out: &Path) -> Result<Report, Box<dyn std::error::Error>> {
     let started = cpu_seconds();
     let mut report = Report::new();
-    let n = disks_for(o.fill, o.width);
-    report
-        .num("width", o.width, 4)
-        .line("disks", n)
-        .num("mu", o.mu, 3);
-    let runs = discharge_all(o, n, out)?;
-    beverloo(o, &runs, out, &mut report)?;
+    let rates = if o.rates.is_empty() {
+        let n = disks_for(o.fill, o.width);
+        report
+            .num("width", o.width, 4)
+            .line("disks", n)
+            .num("mu", o.mu, 3);
+        discharge_all(o, n, out)?
+    } else {
+        rates::read_all(&o.rates)?
+    };
+    beverloo(o, &rates, out, &mut report)?;
     let discharge_seconds = cpu_seconds() - started;
-    janssen(o, out, &mut report)?;
+    if !o.no_janssen {
+        janssen(o, out, &mut report)?;
+    }
     report
         .num("discharge_cpu_seconds", discharge_seconds, 3)
         .num("cpu_seconds", cpu_seconds() - started, 3);
@@ -170,58 +197,42 @@ fn discharge_all(
     o: &Options,
     n: usize,
     out: &Path,
-) -> Result<Vec<Discharge>, Box<dyn std::error::Error>> {
+) -> Result<Vec<Rate>, Box<dyn std::error::Error>> {
     let middle = o.orifices.len() / 2;
-    let mut runs = Vec::with_capacity(o.orifices.len());
-    let mut csv = String::from(
-        "orifice,rate,rate_error,first_half,second_half,longest_pause,steps,mean_sweeps,unconverged_steps\n",
-    );
+    let mut rates = Vec::with_capacity(o.orifices.len());
     for (k, &d) in o.orifices.iter().enumerate() {
+        let started = cpu_seconds();
         let mut run = discharge(o, d, n, k == middle)?;
-        let (w, e) = run.rate();
-        let (first, second) = run.halves();
-        writeln!(
-            csv,
-            "{d},{w},{e},{first},{second},{},{},{},{}",
-            run.longest_pause(),
-            run.steps,
-            run.sweeps as f64 / run.steps.max(1) as f64,
-            run.unconverged
-        )?;
         if let Some(image) = run.snapshot.take() {
             image.write(&out.join("silo.png"))?;
         }
-        runs.push(run);
+        rates.push(Rate::of(&run, cpu_seconds() - started));
     }
-    std::fs::write(out.join("rates.csv"), csv)?;
-    Ok(runs)
+    std::fs::write(out.join("rates.csv"), rates::csv(&rates)?)?;
+    Ok(rates)
 }
 
 fn beverloo(
     o: &Options,
-    runs: &[Discharge],
+    rates: &[Rate],
     out: &Path,
     report: &mut Report,
 ) -> Result<(), Box<dyn std::error::Error>> {
-    let d: Vec<f64> = runs.iter().map(|r| r.orifice).collect();
-    let (w, e): (Vec<f64>, Vec<f64>) = runs.iter().map(Discharge::rate).unzip();
-    // A zero spread (identical halves) would weigh one point infinitely: floor each error
-    // at the counting error of the window, √count / window.
-    let floor: Vec<f64> = w
-        .iter()
-        .map(|w| (w / o.window).sqrt())
-        .zip(&e)
-        .map(|(c, e)| c.max(*e))
-        .collect();
-    for (run, ((w, e), used)) in runs.iter().zip(w.iter().zip(&e).zip(&floor)) {
-        let key = format!("{}", run.orifice).replace('.', "_");
+    for r in rates {
+        let key = format!("{}", r.orifice).replace('.', "_");
         report
-            .num(&format!("rate_d{key}"), *w, 4)
-            .num(&format!("rate_d{key}_halves_spread"), *e, 2)
-            .num(&format!("rate_d{key}_error"), *used, 2)
-            .num(&format!("longest_pause_d{key}"), run.longest_pause(), 3)
-            .line(&format!("unconverged_steps_d{key}"), run.unconverged);
+            .num(&format!("rate_d{key}"), r.rate, 4)
+            .num(&format!("rate_d{key}_error"), r.error, 2)
+            .num(&format!("rate_d{key}_block_error"), r.block_error, 2)
+            .num(&format!("rate_d{key}_window"), r.window.1 - r.window.0, 3)
+            .num(&format!("longest_pause_d{key}"), r.longest_pause, 3)
+            .line(&format!("unconverged_steps_d{key}"), r.unconverged);
     }
+    let fitted: Vec<&Rate> = rates.iter().filter(|r| r.orifice >= o.fit_from).collect();
+    let d: Vec<f64> = fitted.iter().map(|r| r.orifice).collect();
+    let w: Vec<f64> = fitted.iter().map(|r| r.rate).collect();
+    let e: Vec<f64> = fitted.iter().map(|r| r.error).collect();
+    report.line("beverloo_fitted_orifices", format!("{d:?}"));
     let mut plot = Plot::new(
         "Silo discharge: Beverloo's law",
         "orifice width D / d",
@@ -229,10 +240,47 @@ fn beverloo(
     );
     plot.add(Series::new(
         "measured",
-        d.iter().copied().zip(w.iter().copied()).collect(),
+        rates.iter().map(|r| (r.orifice, r.rate)).collect(),
         Style::Points,
     ));
-    if let Some(fit) = Beverloo::fit(&d, &w, &floor) {
+    let hi = d.iter().copied().fold(0.0, f64::max) * 1.05;
+    let curve = |lo: f64, f: &dyn Fn(f64) -> f64| {
+        (0..=100)
+            .map(|i| lo + (hi - lo) * f64::from(i) / 100.0)
+            .map(|x| (x, f(x)))
+            .collect()
+    };
+    if let Some(free) = FreeBeverloo::fit(&d, &w, &e) {
+        report
+            .num("beverloo_free_c", free.c, 4)
+            .num("beverloo_free_c_error", free.c_error, 2)
+            .num("beverloo_free_k", free.k, 3)
+            .num("beverloo_free_k_error", free.k_error, 2)
+            .num("beverloo_free_exponent", free.exponent, 3)
+            .num("beverloo_free_exponent_error", free.exponent_error(), 2)
+            .num("beverloo_free_exponent_stat", free.exponent_stat, 2)
+            .num("beverloo_free_exponent_sys", free.exponent_sys, 2)
+            .num("beverloo_free_chi2", free.chi2, 3)
+            .line("beverloo_free_dof", free.dof)
+            .line(
+                "beverloo_free_exponent_within_0_15",
+                (free.exponent - 1.5).abs() <= 0.15,
+            );
+        plot.add(Series::new(
+            &format!(
+                "C (D − k d)^b free: C = {:.3}, k = {:.2}, b = {:.2}",
+                free.c, free.k, free.exponent
+            ),
+            curve(free.k.max(0.0), &|x| free.rate(x)),
+            Style::Dashed,
+        ));
+    } else {
+        report.line(
+            "beverloo_free_fit",
+            "failed (a rate of zero or fewer than 4 widths)",
+        );
+    }
+    if let Some(fit) = Beverloo::fit(&d, &w, &e) {
         report
             .num("beverloo_c", fit.c, 4)
             .num("beverloo_k", fit.k, 3)
@@ -240,32 +288,12 @@ fn beverloo(
             .num("beverloo_exponent", fit.exponent, 3)
             .num("beverloo_exponent_error", fit.exponent_error(), 2)
             .num("beverloo_exponent_stat", fit.exponent_stat, 2)
-            .num("beverloo_exponent_sys", fit.exponent_sys, 2)
-            .line(
-                "beverloo_exponent_within_0_15",
-                (fit.exponent - 1.5).abs() <= 0.15,
-            );
-        let (lo, hi) = (fit.k.max(0.0), d.iter().copied().fold(0.0, f64::max) * 1.05);
-        let curve = (0..=100)
-            .map(|i| lo + (hi - lo) * f64::from(i) / 100.0)
-            .map(|x| (x, fit.rate(x)))
-            .collect();
+            .num("beverloo_exponent_sys", fit.exponent_sys, 2);
         plot.add(Series::new(
-            &format!("C (D − k d)^1.5, C = {:.3}, k = {:.2}", fit.c, fit.k),
-            curve,
-            Style::Dashed,
+            &format!("C (D − k d)^1.5: C = {:.3}, k = {:.2}", fit.c, fit.k),
+            curve(fit.k.max(0.0), &|x| fit.rate(x)),
+            Style::Line,
         ));
-    } else {
-        report.line(
-            "beverloo_fit",
-            "failed (a rate of zero or fewer than 3 widths)",
-        );
-    }
-    if let Some(free) = FreeBeverloo::fit(&d, &w, &floor) {
-        report
-            .num("beverloo_free_k", free.k, 3)
-            .num("beverloo_free_exponent", free.exponent, 3)
-            .num("beverloo_free_exponent_error", free.exponent_error, 2);
     }
     plot.write(&out.join("beverloo.svg"))?;
     Ok(())
