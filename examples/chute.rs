@@ -21,11 +21,16 @@ use std::time::Instant;
 use clap::Parser;
 use granular::prelude::*;
 use granular::scene::{Engine, ParticleInit, generate, io, observables, wall::Plane};
-use granular::soft::SoftEngine;
 use granular::soft::law::{
     CundallStrack, Frictional, LinearSpringDashpot, LinearVariant, TangentialStiffness,
 };
-use granular_examples::{Output, Report, cli};
+use granular::soft::{SoftEngine, SoftError, SoftStats};
+use granular_examples::{Output, Report, cli, progress};
+
+/// Calls of `advance_to` the run is split into, for the progress bar: each call of the
+/// default 300 steps then takes three steps, and its copy of the state for the roll-back on
+/// error costs far less than a step.
+const CHUNKS: u64 = 100;
 
 /// The LAMMPS chute benchmark scene (44 800 spheres on a tilted floor), run with granular-soft.
 #[derive(Debug, Parser)]
@@ -120,7 +125,7 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
         .build()?;
     let started = Instant::now();
     let cpu_before = cpu_seconds();
-    let stats = engine.advance_to(steps as f64 * dt)?;
+    let stats = flow(&mut engine, steps, dt)?;
     let seconds = started.elapsed().as_secs_f64();
     let cpu = cpu_seconds()
         .zip(cpu_before)
@@ -166,6 +171,25 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     }
     report.print();
     Ok(())
+}
+
+/// Runs `steps` steps in up to [`CHUNKS`] calls of whole steps each, drawing a bar between
+/// them, and returns the calls' statistics summed: the run and its closing block are those
+/// of one call over all the steps (a stop where the steps land changes nothing).
+fn flow(
+    engine: &mut SoftEngine<DVec3, Spinning, Frictional<LinearSpringDashpot>>,
+    steps: u64,
+    dt: f64,
+) -> Result<SoftStats, SoftError> {
+    let chunks = steps.clamp(1, CHUNKS);
+    let bar = progress::TimeBar::new(steps as f64 * dt, "flowing");
+    let mut stats = SoftStats::default();
+    for k in 1..=chunks {
+        stats += engine.advance_to((steps * k / chunks) as f64 * dt)?;
+        bar.set(engine.time());
+    }
+    bar.finish();
+    Ok(stats)
 }
 
 /// CPU time (user + system) this process has used, from Linux's `/proc/self/stat` in clock

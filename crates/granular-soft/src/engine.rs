@@ -49,6 +49,28 @@ pub struct SoftStats {
     pub max_overlap_fraction: f64,
 }
 
+/// Appends the statistics of a later `advance_to` of the same engine, so that a run split
+/// into calls reports what one call over the whole run would: the steps and rebuilds add
+/// up, and the last-step fields are the later call's (unless it took no step).
+///
+/// ```
+/// use granular_soft::SoftStats;
+///
+/// let mut run = SoftStats { steps: 3, rebuilds: 1, contacts: 7, ..SoftStats::default() };
+/// run += SoftStats { steps: 2, rebuilds: 0, contacts: 5, ..SoftStats::default() };
+/// assert_eq!((run.steps, run.rebuilds, run.contacts), (5, 1, 5));
+/// ```
+impl core::ops::AddAssign for SoftStats {
+    fn add_assign(&mut self, later: Self) {
+        let last = if later.steps == 0 { *self } else { later };
+        *self = Self {
+            steps: self.steps + later.steps,
+            rebuilds: self.rebuilds + later.rebuilds,
+            ..last
+        };
+    }
+}
+
 /// Builds a [`SoftEngine`]: the scene, the law, the step, and options.
 #[derive(Debug, Clone)]
 pub struct SoftEngineBuilder<V: ParryVector, S: Spin, L: ContactForce<V, S>, I> {

@@ -30,6 +30,7 @@ mod rolling_resistance;
 mod rotating_drum;
 mod servo_piston;
 mod spatial_order;
+mod split_run;
 mod step_limits;
 mod turning_contact;
 mod viscoelastic_restitution;
