@@ -3,9 +3,9 @@
 //! whole run (callgrind) divided by the sweeps compares builds per Gauss–Seidel sweep.
 //!
 //! ```text
-//! cargo build --release -p granular-benches --example pile_sweeps
+//! cargo build --release -p granular-benches --bin pile_sweeps
 //! valgrind --tool=callgrind --callgrind-out-file=/dev/null \
-//!     target/release/examples/pile_sweeps [STEPS]
+//!     target/release/pile_sweeps [STEPS]
 //! ```
 
 #![allow(missing_docs)]
