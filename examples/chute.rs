@@ -27,10 +27,10 @@ use granular::soft::law::{
 use granular::soft::{SoftEngine, SoftError, SoftStats};
 use granular_examples::{Output, Report, cli, progress};
 
-/// Calls of `advance_to` the run is split into, for the progress bar: each call of the
-/// default 300 steps then takes three steps, and its copy of the state for the roll-back on
-/// error costs far less than a step.
-const CHUNKS: u64 = 100;
+/// Steps per call of `advance_to`, between which the progress bar moves: each call copies
+/// the state for its roll-back on error, at about the cost of one step (35 M instructions
+/// on the 44 800-sphere bed), so calls of 200 steps cost under 0.5 % over one call for the run.
+const STEPS_PER_CALL: u64 = 200;
 
 /// The LAMMPS chute benchmark scene (44 800 spheres on a tilted floor), run with granular-soft.
 #[derive(Debug, Parser)]
@@ -173,15 +173,15 @@ fn run() -> Result<(), Box<dyn std::error::Error>> {
     Ok(())
 }
 
-/// Runs `steps` steps in up to [`CHUNKS`] calls of whole steps each, drawing a bar between
-/// them, and returns the calls' statistics summed: the run and its closing block are those
-/// of one call over all the steps (a stop where the steps land changes nothing).
+/// Runs `steps` steps in calls of up to [`STEPS_PER_CALL`] whole steps, drawing a bar between
+/// them, and returns the calls' statistics summed: the closing block is that of one call
+/// over all the steps (a stop changes the state only by rounding).
 fn flow(
     engine: &mut SoftEngine<DVec3, Spinning, Frictional<LinearSpringDashpot>>,
     steps: u64,
     dt: f64,
 ) -> Result<SoftStats, SoftError> {
-    let chunks = steps.clamp(1, CHUNKS);
+    let chunks = steps.div_ceil(STEPS_PER_CALL).max(1);
     let bar = progress::TimeBar::new(steps as f64 * dt, "flowing");
     let mut stats = SoftStats::default();
     for k in 1..=chunks {
