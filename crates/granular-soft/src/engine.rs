@@ -348,6 +348,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>>
             wall_laws: laws.walls,
             integrator: self.integrator,
             dt,
+            clock: 0.0,
             time: 0.0,
             anchor: 0.0,
             since_anchor: 0,
@@ -414,8 +415,13 @@ pub struct SoftEngine<V: ParryVector, S: Spin, L: ContactForce<V, S>, I = Veloci
     wall_laws: WallLaws<L>,
     integrator: I,
     dt: f64,
+    // The time the forces are evaluated from: the end of the last step.
+    clock: f64,
+    // The time reported, the end of the last call: `clock`, except after a stop within
+    // 10⁻⁹ dt of the step grid, where `clock` stays on the grid so that the stop is invisible
+    // to the steps after it.
     time: f64,
-    // time = anchor + since_anchor · dt, so whole steps do not accumulate rounding.
+    // clock = anchor + since_anchor · dt, so whole steps do not accumulate rounding.
     anchor: f64,
     since_anchor: u64,
     steps: u64,
@@ -844,7 +850,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             for q in lists.start[k] as usize..lists.start[k + 1] as usize {
                 let i = lists.particle[q] as usize;
                 let (ri, mi) = (self.radius[i], self.inv_mass[i]);
-                let c = surface.contact(self.x[i], ri, self.time);
+                let c = surface.contact(self.x[i], ri, self.clock);
                 if c.gap > 0.0 || mi <= 0.0 {
                     continue;
                 }
@@ -889,7 +895,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         for (k, (s, wall)) in self.surfaces.iter().enumerate() {
             for q in self.wall_lists.start[k] as usize..self.wall_lists.start[k + 1] as usize {
                 let i = self.wall_lists.particle[q] as usize;
-                let c = s.contact(self.x[i], self.radius[i], self.time);
+                let c = s.contact(self.x[i], self.radius[i], self.clock);
                 if c.gap < 0.0 && self.inv_mass[i] > 0.0 {
                     let pair = PairProperties::wall(1.0 / self.inv_mass[i], self.radius[i]);
                     e += self
@@ -1012,7 +1018,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     fn step(&mut self, dt: f64, pending: Option<f64>) -> Result<(), SoftError> {
         // The time of the state the forces are evaluated at: walls, images and the checks
         // are placed there.
-        let t = self.time + I::EVALUATION_TIME * dt;
+        let t = self.clock + I::EVALUATION_TIME * dt;
         {
             let (integrator, mut state) = self.parts();
             match pending {
@@ -1043,7 +1049,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
             piston.kick(&self.wall_loads, dt);
         }
         self.since_anchor += 1;
-        self.time = self.anchor + self.since_anchor as f64 * self.dt;
+        self.clock = self.anchor + self.since_anchor as f64 * self.dt;
         self.steps += 1;
         result
     }
@@ -1212,6 +1218,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     }
 
     fn set_time(&mut self, t: f64) {
+        self.clock = t;
         self.time = t;
         self.anchor = t;
         self.since_anchor = 0;
@@ -1241,7 +1248,9 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
     }
 
-    /// Takes steps until `t`; the last one is shortened to land on `t` exactly.
+    /// Takes whole steps on the grid of step times until `t`, and a last one shortened to
+    /// land on `t` exactly unless `t` lies within 10⁻⁹ dt of the grid: a stop on the grid
+    /// leaves the steps after it as a run through `t` takes them, bit for bit.
     ///
     /// A step that fails (an overlap too deep, a non-finite value, a step too large for the
     /// contacts found at a list rebuild) is not kept: the engine returns to the state at the
@@ -1276,14 +1285,23 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         // The correction of a step is deferred to the next step's prediction, which the
         // integrator may fuse with it; `pending` holds the length of the step to correct.
         let mut pending = None;
-        // Whole steps, then one shorter step onto `t`; a remainder below 10⁻⁶ dt is dropped.
-        while t - self.time > 1e-6 * dt {
+        // Whole steps onto the grid anchor + k dt, then one shorter step onto `t` unless `t`
+        // lies within 10⁻⁹ dt of the grid: a step of dt(1 − ε) would differ from the whole
+        // step a run through `t` takes, and move the grid. A remainder below 10⁻⁶ dt is
+        // dropped.
+        loop {
+            let next = self.anchor + (self.since_anchor + 1) as f64 * dt;
+            let short = next > t + 1e-9 * dt;
+            if short && t - self.clock <= 1e-6 * dt {
+                break;
+            }
             if taken == limit {
+                // The replay after a failure: the engine stands at its last good step.
                 self.finish(&mut pending);
+                self.time = self.clock;
                 return Ok(());
             }
-            let h = (t - self.time).min(dt);
-            let short = h < dt * (1.0 - 1e-6);
+            let h = if short { t - self.clock } else { dt };
             if short {
                 self.finish(&mut pending);
                 self.integrator.rescale(dt, h);
@@ -1299,11 +1317,13 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
         }
         self.finish(&mut pending);
         // Every column once per call (a step checks the forces and torques it computed).
-        self.check_finite(self.time, Columns5::All)
+        self.check_finite(self.clock, Columns5::All)
             .map_err(|e| (e, taken.saturating_sub(1)))?;
-        if self.time < t {
+        if (t - self.clock).abs() > 1e-9 * dt {
+            // A dropped remainder: the grid starts again at `t`.
             self.set_time(t);
         }
+        self.time = t;
         Ok(())
     }
 

@@ -67,7 +67,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
                 reason: format!("the {} integrator cannot take new particles", I::NAME),
             });
         }
-        self.rebuild(self.time)?;
+        self.rebuild(self.clock)?;
         self.sync();
         Ok(n..self.x.len())
     }
@@ -75,7 +75,7 @@ impl<V: ParryVector, S: Spin, L: ContactForce<V, S>, I: Integrator<V, S>> SoftEn
     /// An error unless `init` (number `k` of the batch) is clear of every particle of the
     /// scene and every wall surface at the current time.
     fn check_clear(&self, k: usize, init: &ParticleInit<V>) -> Result<(), SoftError> {
-        let t = self.time;
+        let t = self.clock;
         let p = self.scene.particles();
         let (x, a) = (init.position, init.radius);
         for (j, (&xj, &aj)) in p.positions().iter().zip(p.radii()).enumerate() {

@@ -1,6 +1,6 @@
 //! A run split into several `advance_to` calls, their statistics summed with `+=`, reports
 //! what one call over the whole run reports: the same steps (the run's length over dt),
-//! list rebuilds, and last-step contacts and overlap, on the same final state to rounding.
+//! list rebuilds, and last-step contacts and overlap, on the same final state bit for bit.
 
 use glam::DVec2;
 use granular_core::Spinning;
@@ -72,23 +72,20 @@ fn summed_statistics_of_a_split_run_equal_the_whole_run() {
         total.max_overlap_fraction.to_bits(),
         once.max_overlap_fraction.to_bits()
     );
-    // A stop completes the velocity update that the next step would have fused with its
-    // prediction, which rounds differently (a few ulp per stop); a step lost or taken twice
-    // would move a falling disk by 0.5 m/s · dt = 2.5e-8 m, 10⁻⁵ of its position.
+    // Stops on the step grid are invisible to the run: the same steps of the same length
+    // at the same times, so the same state to the last bit (a step lost or taken twice would
+    // move a falling disk by 0.5 m/s · dt = 2.5e-8 m, 10⁻⁵ of its position).
     let (a, b) = (split.scene().particles(), whole.scene().particles());
-    let columns = |p: &Particles<DVec2, Spinning>| -> Vec<f64> {
+    let columns = |p: &Particles<DVec2, Spinning>| -> Vec<u64> {
         p.positions()
             .iter()
             .chain(p.velocities())
-            .flat_map(|v| [v.x, v.y])
+            .flat_map(|v| [v.x.to_bits(), v.y.to_bits()])
+            .chain(p.omegas().iter().map(|w| w.to_bits()))
             .collect()
     };
-    for (k, (x, y)) in columns(a).into_iter().zip(columns(b)).enumerate() {
-        assert!(
-            (x - y).abs() <= 1e-10 * (x.abs() + y.abs()) + 1e-18,
-            "entry {k}: {x} split, {y} whole"
-        );
-    }
+    assert_eq!(columns(a), columns(b));
+    assert_eq!(split.time().to_bits(), whole.time().to_bits());
 }
 
 #[test]
