@@ -4,8 +4,9 @@
 
 use glam::DVec2;
 use granular_core::Spinning;
+use granular_scene::bits::column_bits;
 use granular_scene::wall::Plane;
-use granular_scene::{Engine, Material, ParticleInit, Particles, Scene, SceneWall};
+use granular_scene::{Engine, Material, ParticleInit, Scene, SceneWall};
 use granular_soft::law::{DampedHertz, Frictional};
 use granular_soft::{SoftEngine, SoftStats};
 
@@ -75,16 +76,10 @@ fn summed_statistics_of_a_split_run_equal_the_whole_run() {
     // Stops on the step grid are invisible to the run: the same steps of the same length
     // at the same times, so the same state to the last bit (a step lost or taken twice would
     // move a falling disk by 0.5 m/s · dt = 2.5e-8 m, 10⁻⁵ of its position).
-    let (a, b) = (split.scene().particles(), whole.scene().particles());
-    let columns = |p: &Particles<DVec2, Spinning>| -> Vec<u64> {
-        p.positions()
-            .iter()
-            .chain(p.velocities())
-            .flat_map(|v| [v.x.to_bits(), v.y.to_bits()])
-            .chain(p.omegas().iter().map(|w| w.to_bits()))
-            .collect()
-    };
-    assert_eq!(columns(a), columns(b));
+    assert_eq!(
+        column_bits(split.scene().particles()),
+        column_bits(whole.scene().particles())
+    );
     assert_eq!(split.time().to_bits(), whole.time().to_bits());
 }
 
