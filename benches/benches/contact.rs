@@ -15,6 +15,9 @@
 //! dense flow that follows): the overlap the solve left, the overlap after the projection,
 //! the worst residual, sweeps and projection sweeps per step, and the CPU time per step
 //! (`/proc/thread-self/schedstat`; wall time where that is missing).
+//!
+//! The smoke test (`cargo test --bench contact`) runs the benchmark once on a pile of 400
+//! disks, without the settling table.
 
 #![allow(missing_docs)]
 
@@ -27,7 +30,7 @@ use granular::core::rand::RngExt;
 use granular::core::{Spinning, rng};
 use granular::prelude::{DVec2, ParticleInit, Scene, SceneWall};
 use granular::scene::wall::AxisBox;
-use granular_benches::hexagonal_pile;
+use granular_benches::{benchmarking, hexagonal_pile};
 use granular_examples::scenes::timing::on_cpu;
 
 type Pile = ContactDynamics<DVec2, Spinning, NewtonCoulomb>;
@@ -126,8 +129,12 @@ fn settling_table() {
 }
 
 fn benches(c: &mut Criterion) {
-    settling_table();
-    let side = 100;
+    // The smoke test runs each step once, on a pile of 400 disks (the settling table alone
+    // is 3200 steps of 1000 disks).
+    if benchmarking() {
+        settling_table();
+    }
+    let side = if benchmarking() { 100 } else { 20 };
     let tolerances = [1e-2, 1e-3, 1e-4, 1e-5];
     eprintln!(
         "| tolerance | ms/step | iterations | contacts | contact iterations/s | residual | max penetration / a_min |"

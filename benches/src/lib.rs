@@ -14,6 +14,13 @@ use granular::soft::law::{
     TangentialStiffness,
 };
 
+/// Whether the binary runs as a benchmark: `cargo bench` passes `--bench`, while the smoke
+/// test (`cargo test --bench NAME`) runs each bench once without it, which needs every code
+/// path but not the benchmark's size nor its printed reports.
+pub fn benchmarking() -> bool {
+    std::env::args().any(|arg| arg == "--bench")
+}
+
 /// Contact time of the dense bed's linear law.
 pub const BED_CONTACT_TIME: f64 = 0.02;
 
