@@ -14,6 +14,8 @@ use rustfft::num_complex::Complex;
 pub(crate) struct Occupancy {
     pub padded: Vec<usize>,
     pub data: Vec<Complex<f64>>,
+    /// Per axis, one past the highest occupied cell: the padding beyond is zero.
+    occupied: Vec<usize>,
 }
 
 impl Occupancy {
@@ -21,6 +23,7 @@ impl Occupancy {
     pub fn new(padded: Vec<usize>) -> Self {
         let total = padded.iter().product();
         Self {
+            occupied: vec![0; padded.len()],
             padded,
             data: vec![Complex::new(0.0, 0.0); total],
         }
@@ -30,21 +33,36 @@ impl Occupancy {
     pub fn add(&mut self, cell: &[usize]) {
         let mut index = 0;
         let mut stride = 1;
-        for (c, n) in cell.iter().zip(&self.padded) {
+        for ((c, n), top) in cell.iter().zip(&self.padded).zip(&mut self.occupied) {
             index += c * stride;
             stride *= n;
+            *top = (*top).max(c + 1);
         }
         self.data[index].re += 1.0;
     }
 
-    /// Replaces the occupancy by its autocorrelation A(v), v in wrapped coordinates.
-    pub fn autocorrelate(&mut self) {
+    /// Replaces the occupancy by its autocorrelation A(v), v in wrapped coordinates, at
+    /// least at every offset with |v_a| ≤ `reach[a]` (the cells beyond hold partial sums).
+    ///
+    /// Lines of the forward transform that lie wholly in the zero padding, and lines of
+    /// the inverse whose coordinates on the axes already transformed are beyond the reach,
+    /// are skipped: their values are zero in or unread out. Measured (callgrind, the whole
+    /// 3D correlation estimate on a 10⁵-particle off-lattice DLA cluster): 4.27·10⁹ → 3.93·10⁹
+    /// instructions, the same counts; on the 2D 10⁶ cluster, whose count is led by the exact
+    /// pairs, no change.
+    pub fn autocorrelate(&mut self, reach: &[usize]) {
         let mut planner = FftPlanner::<f64>::new();
-        transform(&mut self.data, &self.padded, &mut planner, false);
+        let occupied = &self.occupied;
+        transform(&mut self.data, &self.padded, &mut planner, false, |b, c| {
+            c < occupied[b]
+        });
         for z in &mut self.data {
             *z = Complex::new(z.norm_sqr(), 0.0);
         }
-        transform(&mut self.data, &self.padded, &mut planner, true);
+        let padded = &self.padded;
+        transform(&mut self.data, padded, &mut planner, true, |b, c| {
+            c <= reach[b] || c + reach[b] >= padded[b]
+        });
         let scale = 1.0 / self.data.len() as f64;
         for z in &mut self.data {
             z.re *= scale;
@@ -80,49 +98,67 @@ impl Occupancy {
 /// Lines transformed together along a strided axis.
 const LINES: usize = 16;
 
-/// The d-dimensional FFT by lines along each axis (inverse unnormalised).
+/// The d-dimensional FFT by lines along each axis (inverse unnormalised; forward first
+/// axis first, inverse last axis first). A line along axis a is transformed only if
+/// `keep(b, c)` holds for its coordinate c on every later axis b.
 fn transform(
     data: &mut [Complex<f64>],
     dims: &[usize],
     planner: &mut FftPlanner<f64>,
     inverse: bool,
+    keep: impl Fn(usize, usize) -> bool,
 ) {
-    let mut stride = 1;
-    for &n in dims {
+    let axes: Vec<usize> = if inverse {
+        (0..dims.len()).rev().collect()
+    } else {
+        (0..dims.len()).collect()
+    };
+    for a in axes {
+        let n = dims[a];
         let fft = if inverse {
             planner.plan_fft_inverse(n)
         } else {
             planner.plan_fft_forward(n)
         };
-        if stride == 1 {
-            fft.process(data);
-        } else {
+        let stride: usize = dims[..a].iter().product();
+        let block = stride * n;
+        let mut lines = vec![Complex::new(0.0, 0.0); LINES.min(stride) * n];
+        let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
+        for (index, chunk) in data.chunks_mut(block).enumerate() {
+            // The chunk's coordinates on the later axes, first of them fastest.
+            let mut rest = index;
+            let live = dims[a + 1..].iter().enumerate().all(|(k, &m)| {
+                let c = rest % m;
+                rest /= m;
+                keep(a + 1 + k, c)
+            });
+            if !live {
+                continue;
+            }
+            if stride == 1 {
+                fft.process_with_scratch(chunk, &mut scratch);
+                continue;
+            }
             // Lines along a strided axis are gathered [`LINES`] at a time, so that each
             // read and write of the grid touches a run of neighbouring cells.
-            let block = stride * n;
-            let mut lines = vec![Complex::new(0.0, 0.0); LINES * n];
-            let mut scratch = vec![Complex::new(0.0, 0.0); fft.get_inplace_scratch_len()];
-            for chunk in data.chunks_mut(block) {
-                for s0 in (0..stride).step_by(LINES) {
-                    let width = LINES.min(stride - s0);
-                    let lines = &mut lines[..width * n];
-                    for k in 0..n {
-                        let row = &chunk[s0 + k * stride..s0 + k * stride + width];
-                        for (l, &z) in row.iter().enumerate() {
-                            lines[l * n + k] = z;
-                        }
+            for s0 in (0..stride).step_by(LINES) {
+                let width = LINES.min(stride - s0);
+                let lines = &mut lines[..width * n];
+                for k in 0..n {
+                    let row = &chunk[s0 + k * stride..s0 + k * stride + width];
+                    for (l, &z) in row.iter().enumerate() {
+                        lines[l * n + k] = z;
                     }
-                    fft.process_with_scratch(lines, &mut scratch);
-                    for k in 0..n {
-                        let row = &mut chunk[s0 + k * stride..s0 + k * stride + width];
-                        for (l, z) in row.iter_mut().enumerate() {
-                            *z = lines[l * n + k];
-                        }
+                }
+                fft.process_with_scratch(lines, &mut scratch);
+                for k in 0..n {
+                    let row = &mut chunk[s0 + k * stride..s0 + k * stride + width];
+                    for (l, z) in row.iter_mut().enumerate() {
+                        *z = lines[l * n + k];
                     }
                 }
             }
         }
-        stride *= n;
     }
 }
 
@@ -153,7 +189,7 @@ mod tests {
         for c in [0, 1, 3] {
             g.add(&[c]);
         }
-        g.autocorrelate();
+        g.autocorrelate(&[3]);
         let mut got = Vec::new();
         g.for_each_offset(&[3], |v, a| got.push((v[0], (a * 1e6).round() / 1e6)));
         let want = [
@@ -168,5 +204,44 @@ mod tests {
         assert_eq!(got, want);
         assert_eq!(smooth_size(100), 108);
         assert_eq!(smooth_size(64), 64);
+    }
+
+    /// The pruned transforms (padding lines skipped forward, lines beyond the reach skipped
+    /// in the inverse) against the direct sum Σ_x n(x)·n(x + v) over every pair of points,
+    /// at every offset within the reach, on grids of 2 and 3 axes.
+    #[test]
+    fn pruned_autocorrelation_equals_direct_pair_counts() {
+        use rand::RngExt;
+        let mut rng = granular_core::rng::stream(7, 0);
+        for (occupied, reach) in [(vec![13, 9], vec![5, 8]), (vec![7, 5, 6], vec![3, 4, 2])] {
+            let padded: Vec<usize> = occupied
+                .iter()
+                .zip(&reach)
+                .map(|(&n, &r)| smooth_size(n + r))
+                .collect();
+            let cells: Vec<Vec<usize>> = (0..300)
+                .map(|_| occupied.iter().map(|&n| rng.random_range(0..n)).collect())
+                .collect();
+            let mut g = Occupancy::new(padded);
+            for c in &cells {
+                g.add(c);
+            }
+            g.autocorrelate(&reach);
+            let mut got = Vec::new();
+            g.for_each_offset(&reach, |v, a| got.push((v.to_vec(), a.round() as u64)));
+            for (v, count) in got {
+                let direct = cells
+                    .iter()
+                    .flat_map(|p| cells.iter().map(move |q| (p, q)))
+                    .filter(|(p, q)| {
+                        p.iter()
+                            .zip(q.iter())
+                            .zip(&v)
+                            .all(|((&p, &q), &v)| q as i64 - p as i64 == v)
+                    })
+                    .count() as u64;
+                assert_eq!(count, direct, "offset {v:?}");
+            }
+        }
     }
 }

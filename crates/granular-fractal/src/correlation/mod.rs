@@ -245,7 +245,7 @@ impl PairCounter<'_> {
             }
             occupancy.add(&cell);
         }
-        occupancy.autocorrelate();
+        occupancy.autocorrelate(&reach);
         let (inner2, outer2) = (e[switch] * e[switch], largest * largest);
         occupancy.for_each_offset(&reach, |v, count| {
             let d2 = v.iter().map(|&c| (c as f64 * h).powi(2)).sum::<f64>();
