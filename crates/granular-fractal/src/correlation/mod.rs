@@ -14,7 +14,7 @@ use crate::radial::Bins;
 use crate::scales::Scales;
 use crate::tree::KdTree;
 
-/// The default budget of the occupancy grid: 2^23 complex cells, 128 MiB.
+/// The default budget of the occupancy grid: 2^23 cells (64 MiB as its half spectrum).
 pub const DEFAULT_FFT_CELLS: usize = 1 << 23;
 
 /// Shells at least this many grid cells out are counted from the occupancy grid.
@@ -272,7 +272,12 @@ impl PairCounter<'_> {
             for a in 0..V::DIM {
                 let n = ((hi.get(a) - lo.get(a)) / h).floor() as usize + 1;
                 let r = reach_all.min(n - 1);
-                padded.push(fft::smooth_size(n + r));
+                // The first axis is packed into pairs of reals: even.
+                padded.push(if a == 0 {
+                    fft::smooth_even_size(n + r)
+                } else {
+                    fft::smooth_size(n + r)
+                });
                 reach.push(r);
             }
             (padded, reach)
