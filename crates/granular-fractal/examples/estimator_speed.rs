@@ -3,7 +3,7 @@
 //! ```text
 //! cargo run --release -p granular-fractal --example estimator_speed -- \
 //!     [--particles N] [--seed S] [--dim 2|3] [--cache FILE] [--only NAME] [--raw3 FILE] \
-//!     [--dump FILE]
+//!     [--raw2 FILE] [--fft-cells N] [--dump FILE]
 //! ```
 //!
 //! The 2D cluster (10⁶ particles of radius 1 by default, grown by granular-aggregation's
@@ -15,7 +15,9 @@
 //! cluster instead and keeps it as little-endian f64 triples in growth order (default
 //! `/tmp/granular-dla3d-N-S.f64`), the format of `dla_dimension_targets --cache`, whose
 //! files `--raw3 FILE` reads; a 3D cluster is read as that harness reads it: grown from its
-//! first point. `--dump FILE` writes every estimate's dimension, errors and measured points
+//! first point. `--raw2 FILE` reads a 2D cluster of that harness (little-endian f64 pairs in
+//! growth order) the same way. `--fft-cells N` sets the correlation's occupancy-grid budget
+//! instead of its default. `--dump FILE` writes every estimate's dimension, errors and measured points
 //! in full precision, to compare two builds of the estimators on the same cluster.
 
 use std::fmt::Write as _;
@@ -35,6 +37,8 @@ struct Options {
     cache: Option<PathBuf>,
     only: Option<String>,
     raw3: Option<PathBuf>,
+    raw2: Option<PathBuf>,
+    fft_cells: Option<usize>,
     dim: usize,
     dump: Option<PathBuf>,
 }
@@ -46,6 +50,8 @@ fn options() -> Result<Options, String> {
         cache: None,
         only: None,
         raw3: None,
+        raw2: None,
+        fft_cells: None,
         dim: 2,
         dump: None,
     };
@@ -58,6 +64,8 @@ fn options() -> Result<Options, String> {
             "--cache" => o.cache = Some(PathBuf::from(value()?)),
             "--only" => o.only = Some(value()?),
             "--raw3" => o.raw3 = Some(PathBuf::from(value()?)),
+            "--raw2" => o.raw2 = Some(PathBuf::from(value()?)),
+            "--fft-cells" => o.fft_cells = Some(value()?.parse().map_err(|e| format!("{e}"))?),
             "--dim" => o.dim = value()?.parse().map_err(|e| format!("{e}"))?,
             "--dump" => o.dump = Some(PathBuf::from(value()?)),
             _ => return Err(format!("unknown option {flag}")),
@@ -132,17 +140,30 @@ impl<V: Vector> PointSet<V> for Grown<V> {
     }
 }
 
-/// The 3D cluster of a raw file of little-endian f64 triples.
-fn raw_cluster(path: &Path) -> Result<Grown<DVec3>, String> {
+/// The coordinates of a raw file of little-endian f64 values.
+fn raw_values(path: &Path) -> Result<Vec<f64>, String> {
     let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-    let x: Vec<f64> = bytes
+    Ok(bytes
         .chunks_exact(8)
         .map(|b| f64::from_le_bytes(b.try_into().unwrap_or([0; 8])))
-        .collect();
+        .collect())
+}
+
+/// The 3D cluster of a raw file of little-endian f64 triples.
+fn raw_cluster(path: &Path) -> Result<Grown<DVec3>, String> {
+    let x = raw_values(path)?;
     Ok(Grown(
         x.chunks_exact(3)
             .map(|c| DVec3::new(c[0], c[1], c[2]))
             .collect(),
+    ))
+}
+
+/// The 2D cluster of a raw file of little-endian f64 pairs.
+fn raw_cluster2(path: &Path) -> Result<Grown<DVec2>, String> {
+    let x = raw_values(path)?;
+    Ok(Grown(
+        x.chunks_exact(2).map(|c| DVec2::new(c[0], c[1])).collect(),
     ))
 }
 
@@ -158,7 +179,13 @@ fn time_all<V: Vector, S: PointSet<V>>(o: &Options, set: &S) -> Result<(), Strin
     let estimators: [(&str, &Run); 5] = [
         ("box", &|| BoxCounting::default().estimate(set)),
         ("sandbox", &|| Sandbox::default().estimate(set)),
-        ("correlation", &|| Correlation::default().estimate(set)),
+        ("correlation", &|| {
+            let c = Correlation::default();
+            match o.fft_cells {
+                Some(cells) => c.fft_cells(cells)?.estimate(set),
+                None => c.estimate(set),
+            }
+        }),
         ("gyration", &|| Gyration::default().estimate(set)),
         ("mass-radius", &|| MassRadius::default().estimate(set)),
     ];
@@ -202,11 +229,12 @@ fn write_estimate(out: &mut String, name: &str, e: &Estimate) -> std::fmt::Resul
 fn main() {
     let run = || -> Result<(), String> {
         let o = options()?;
-        match (&o.raw3, o.dim) {
-            (Some(path), _) => time_all(&o, &raw_cluster(path)?),
-            (None, 3) => time_all(&o, &cluster3(&o)?),
-            (None, 2) => time_all(&o, &cluster(&o)?),
-            (None, d) => Err(format!("--dim must be 2 or 3, not {d}")),
+        match (&o.raw3, &o.raw2, o.dim) {
+            (Some(path), _, _) => time_all(&o, &raw_cluster(path)?),
+            (None, Some(path), _) => time_all(&o, &raw_cluster2(path)?),
+            (None, None, 3) => time_all(&o, &cluster3(&o)?),
+            (None, None, 2) => time_all(&o, &cluster(&o)?),
+            (None, None, d) => Err(format!("--dim must be 2 or 3, not {d}")),
         }
     };
     if let Err(e) = run() {
