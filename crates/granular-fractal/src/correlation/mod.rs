@@ -14,8 +14,17 @@ use crate::radial::Bins;
 use crate::scales::Scales;
 use crate::tree::KdTree;
 
-/// The default budget of the occupancy grid: 2^23 cells (64 MiB as its half spectrum).
-pub const DEFAULT_FFT_CELLS: usize = 1 << 23;
+/// The default budget of the occupancy grid in 2D and in 3D: 2^23 cells (64 MiB as its half
+/// spectrum) and 2^24 cells (128 MiB).
+///
+/// A finer grid moves the switch to the grid to smaller radii, where fewer pairs are counted
+/// exactly, at the cost of a larger transform. Measured on the 10⁶-particle off-lattice DLA
+/// clusters, correlation with its defaults, CPU seconds on one core at a load of 7: in 3D,
+/// whose exact pairs lead (≈ 3500 neighbours a point), 2^24 cells take 9.0 s against 11.0 s
+/// at 2^23; in 2D 2^24 cells take 1.37–1.50 s against 1.28 s at 2^23 (15 % fewer
+/// instructions, but a transform twice as large through memory). D moved by at most 0.002
+/// in 2D and 0.0008 in 3D on ten clusters each.
+pub const DEFAULT_FFT_CELLS: [usize; 2] = [1 << 23, 1 << 24];
 
 /// Shells at least this many grid cells out are counted from the occupancy grid.
 const CELLS_PER_SWITCH: f64 = 8.0;
@@ -61,7 +70,8 @@ pub struct Correlation {
     fit: FitRange,
     frame: GridFrame,
     edge: EdgeCorrection,
-    fft_cells: usize,
+    /// The occupancy grid's budget; `None`: [`DEFAULT_FFT_CELLS`] of the set's dimension.
+    fft_cells: Option<usize>,
 }
 
 /// How the shell counts are corrected for the pairs the set's finite extent cuts off.
@@ -90,7 +100,7 @@ impl Default for Correlation {
             fit: FitRange::default_auto(),
             frame: GridFrame::MinimalBox,
             edge: EdgeCorrection::None,
-            fft_cells: DEFAULT_FFT_CELLS,
+            fft_cells: None,
         }
     }
 }
@@ -130,7 +140,7 @@ impl Correlation {
             }
             .into());
         }
-        self.fft_cells = cells;
+        self.fft_cells = Some(cells);
         Ok(self)
     }
 }
@@ -174,7 +184,7 @@ impl Estimator for Correlation {
         let bins = Bins::new(edges);
         let pairs = PairCounter {
             bins: &bins,
-            budget: self.fft_cells,
+            budget: self.fft_cells.unwrap_or(DEFAULT_FFT_CELLS[V::DIM - 2]),
         }
         .count(positions, &framed, lo, hi);
         let n = positions.len() as f64;
