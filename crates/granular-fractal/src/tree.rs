@@ -421,7 +421,15 @@ fn split<V: Vector, T>(
         return;
     }
     let mid = items.len() / 2;
-    items.select_nth_unstable_by(mid, |x, y| at(x).get(axis).total_cmp(&at(y).get(axis)));
+    // Finite coordinates (the estimators validate them): a plain comparison orders them,
+    // cheaper than `total_cmp` (the tree of the 2D 10⁶-particle DLA cluster: 1.19·10⁹ →
+    // 0.90·10⁹ instructions, callgrind).
+    items.select_nth_unstable_by(mid, |x, y| {
+        at(x)
+            .get(axis)
+            .partial_cmp(&at(y).get(axis))
+            .unwrap_or(core::cmp::Ordering::Equal)
+    });
     let (left, right) = items.split_at_mut(mid);
     split(left, at, leaf, offset, nodes);
     nodes[here].right = nodes.len() as u32;

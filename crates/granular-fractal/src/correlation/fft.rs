@@ -126,10 +126,14 @@ impl Occupancy {
         let d = self.padded.len();
         let mut v: Vec<i64> = reach.iter().map(|&r| -(r as i64)).collect();
         loop {
-            let wrapped = v
-                .iter()
-                .zip(&self.padded)
-                .map(|(&c, &n)| c.rem_euclid(n as i64) as usize);
+            // −reach ≤ c ≤ reach < n: a negative offset wraps by one period.
+            let wrapped = v.iter().zip(&self.padded).map(|(&c, &n)| {
+                if c < 0 {
+                    n - c.unsigned_abs() as usize
+                } else {
+                    c as usize
+                }
+            });
             let (index, odd) = self.slot(wrapped);
             let z = self.data[index];
             each(&v, self.scale * if odd { z.im } else { z.re });
