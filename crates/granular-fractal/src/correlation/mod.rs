@@ -23,7 +23,8 @@ use crate::tree::KdTree;
 /// whose exact pairs lead (≈ 3500 neighbours a point), 2^24 cells take 9.0 s against 11.0 s
 /// at 2^23; in 2D 2^24 cells take 1.37–1.50 s against 1.28 s at 2^23 (15 % fewer
 /// instructions, but a transform twice as large through memory). D moved by at most 0.002
-/// in 2D and 0.0008 in 3D on ten clusters each.
+/// in 2D and 0.0008 in 3D on ten clusters each. A smaller set has fewer exact pairs to save:
+/// on a 10⁵-particle 3D cluster 2^24 cells take 3.60·10⁹ instructions against 3.26·10⁹.
 pub const DEFAULT_FFT_CELLS: [usize; 2] = [1 << 23, 1 << 24];
 
 /// Shells at least this many grid cells out are counted from the occupancy grid.
