@@ -37,7 +37,7 @@ impl Occupancy {
     /// An empty grid of `padded` cells per axis (`padded[0]` even).
     pub fn new(padded: Vec<usize>) -> Self {
         debug_assert!(
-            padded[0] % 2 == 0,
+            padded[0].is_multiple_of(2),
             "the first axis must have an even length"
         );
         let mut spectral = padded.clone();
