@@ -422,8 +422,8 @@ fn split<V: Vector, T>(
     }
     let mid = items.len() / 2;
     // Finite coordinates (the estimators validate them): a plain comparison orders them,
-    // cheaper than `total_cmp` (the tree of the 2D 10⁶-particle DLA cluster: 1.19·10⁹ →
-    // 0.90·10⁹ instructions, callgrind).
+    // cheaper than `total_cmp` (callgrind, the 2D 10⁶-particle DLA cluster: its tree 1.19·10⁹
+    // → 0.90·10⁹ instructions, the whole sandbox estimate 3.44·10⁹ → 3.15·10⁹).
     items.select_nth_unstable_by(mid, |x, y| {
         at(x)
             .get(axis)
