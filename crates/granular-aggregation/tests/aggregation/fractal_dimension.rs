@@ -51,12 +51,16 @@ fn dielectric_breakdown_dimension_falls_with_eta() {
     // hence the fit over 5·10³ … 5·10⁴ sites.
     let eden = ensemble(&DielectricBreakdown::new(50_000, 0.0).unwrap().seed(304), 6).unwrap();
     let (d0, se0) = gyration_dimension(&eden, &geometric_counts(5_000, 50_000));
-    // η = 2 grows sparser than DLA (D ≈ 1.4 in the literature).
-    let sparse = ensemble(&DielectricBreakdown::new(500, 2.0).unwrap().seed(305), 4).unwrap();
-    let (d2, se2) = gyration_dimension(&sparse, &geometric_counts(50, 500));
+    // η = 2 grows sparser than DLA (D ≈ 1.4 in the literature). Small clusters look
+    // denser (D over 25 … 250 sites ≈ 1.49, over 50 … 500 ≈ 1.46, means of five seeds),
+    // but a 500-site cluster costs about five times a 250-site one (4–6 s against 1 s): twelve
+    // 250-site clusters resolve the gap to 1.71 by more standard errors (4.5 to 13 over
+    // five seeds, against 2.7 to 13 for four 500-site clusters) at half the cost.
+    let sparse = ensemble(&DielectricBreakdown::new(250, 2.0).unwrap().seed(305), 12).unwrap();
+    let (d2, se2) = gyration_dimension(&sparse, &geometric_counts(25, 250));
     eprintln!(
         "dielectric breakdown: η = 0 (6 × 5·10⁴ sites) D = {d0:.3} ± {se0:.3}; \
-         η = 2 (4 × 500 sites) D = {d2:.3} ± {se2:.3}"
+         η = 2 (12 × 250 sites) D = {d2:.3} ± {se2:.3}"
     );
     assert!((d0 - 2.0).abs() < 0.05, "Eden D = {d0}");
     // Clearly below DLA's 1.71: by more than three standard errors.
