@@ -1,6 +1,6 @@
 //! The contact-dynamics engine: Moreau–Jean θ-stepping with a Gauss–Seidel contact solve.
 
-use granular_core::{Angular, Spin, Vector, Xoshiro256PlusPlus, rng};
+use granular_core::{Angular, ParameterError, Spin, Vector, Xoshiro256PlusPlus, rng};
 use granular_scene::wall::{ParryVector, Wall};
 use granular_scene::{BackwardsInTime, Engine, Scene};
 
@@ -212,6 +212,43 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             (self.origin, self.steps_since) = (self.clock(), 0);
         }
         self.settings = settings;
+        Ok(())
+    }
+
+    /// Sets one particle's velocity and angular velocity between steps: an impulse from
+    /// outside the engine, which the next step starts from (its impact law takes the new
+    /// velocity as the pre-step one). A scene uses it to change the state of a particle it
+    /// re-inserts, as a silo does with a disk that re-enters at the top.
+    ///
+    /// # Errors
+    /// A particle index out of range, or a velocity that is not finite; the engine is then
+    /// unchanged.
+    pub fn set_velocity(
+        &mut self,
+        particle: usize,
+        velocity: V,
+        omega: S::Omega<V>,
+    ) -> Result<(), ContactError> {
+        let n = self.scene.particles().len();
+        if particle >= n {
+            return Err(ParameterError::OutOfRange {
+                name: "particle index",
+                value: particle as f64,
+                range: "[0, number of particles)",
+            }
+            .into());
+        }
+        check_finite::<V, S>(&[V::ZERO], &[velocity], &[omega]).map_err(|e| match e {
+            ContactError::NotFinite { what, value, .. } => ContactError::NotFinite {
+                index: particle,
+                what,
+                value,
+            },
+            other => other,
+        })?;
+        let (v, w) = self.scene.particles_mut().velocities_and_omegas_mut();
+        v[particle] = velocity;
+        w[particle] = omega;
         Ok(())
     }
 

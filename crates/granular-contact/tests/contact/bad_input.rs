@@ -209,3 +209,48 @@ fn a_turning_drum_is_refused_by_name_and_a_fixed_one_is_accepted() {
     );
     assert!(err.to_string().contains("wall 1 turns"), "{err}");
 }
+
+#[test]
+fn a_velocity_set_between_steps_is_checked_and_then_taken_by_the_step() {
+    let mut e = engine(pair(0.1), Settings::new(1e-3)).unwrap();
+    let before = e.scene().particles().velocities().to_vec();
+    let err = e.set_velocity(2, DVec2::X, ()).unwrap_err();
+    assert!(
+        err.to_string().contains("particle index") && err.to_string().contains('2'),
+        "{err}"
+    );
+    let err = e
+        .set_velocity(1, DVec2::new(f64::NAN, 0.0), ())
+        .unwrap_err();
+    assert!(
+        matches!(
+            err,
+            ContactError::NotFinite {
+                index: 1,
+                what: "velocity",
+                ..
+            }
+        ),
+        "{err}"
+    );
+    assert_eq!(
+        e.scene().particles().velocities(),
+        &before[..],
+        "errors change nothing"
+    );
+    // Particle 0 sent at 2 towards particle 1 (equal mass, at rest) across a gap of 0.1:
+    // free flight until t = 0.05, then an impact that conserves the pair's momentum 2 m.
+    e.set_velocity(0, DVec2::new(2.0, 0.0), ()).unwrap();
+    e.step().unwrap();
+    let x = e.scene().particles().positions()[0].x;
+    assert!(
+        (x - 2e-3).abs() < 1e-12,
+        "free flight over one step: x = {x}"
+    );
+    e.advance_to(0.2).unwrap();
+    let v = e.scene().particles().velocities();
+    let momentum = v[0].x + v[1].x;
+    assert!((momentum - 2.0).abs() < 1e-9, "momentum {momentum}");
+    // Newton's law with e = 0.5: the relative velocity reverses to 0.5 × 2 = 1.
+    assert!(((v[1].x - v[0].x) - 1.0).abs() < 1e-6, "{v:?}");
+}

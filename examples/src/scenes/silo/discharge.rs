@@ -8,6 +8,7 @@ use granular::parry2d_f64::{math::Pose, shape::Cuboid};
 use granular::prelude::*;
 
 use super::Options;
+use super::orifice::{StripSample, sample};
 use crate::png::Image;
 use crate::progress::TimeBar;
 use crate::svg::viridis;
@@ -113,6 +114,10 @@ pub struct Discharge {
     pub sweeps: usize,
     /// Steps that stopped at the sweep cap.
     pub unconverged: usize,
+    /// Disks that re-entered at the top (set at rest there if the options ask for it).
+    pub reentries: usize,
+    /// The strip across the orifice at the floor level, sampled every step of the window.
+    pub strip: Vec<StripSample>,
     /// The silo at the middle of the window, if asked for.
     pub snapshot: Option<Image>,
 }
@@ -193,8 +198,11 @@ pub fn discharge(
         steps: 0,
         sweeps: 0,
         unconverged: 0,
+        reentries: 0,
+        strip: Vec::new(),
         snapshot: None,
     };
+    let ledge = 0.5 * (o.width - orifice);
     let mut before: Vec<f64> = heights(&engine);
     let middle = o.transient + 0.5 * o.window;
     while engine.time() < end {
@@ -212,6 +220,19 @@ pub fn discharge(
             .count();
         run.exits
             .extend(std::iter::repeat_n(engine.time(), crossed));
+        reenter(
+            &mut engine,
+            &before,
+            &after,
+            o.reenter_at_rest,
+            &mut run.reentries,
+        )?;
+        if engine.time() >= o.transient {
+            let p = engine.scene().particles();
+            let (q, v, a) = (p.positions(), p.velocities(), p.radii());
+            let strip = (ledge, o.width - ledge);
+            run.strip.push(sample(engine.time(), q, v, a, strip));
+        }
         before = after;
         if picture && run.snapshot.is_none() && engine.time() >= middle {
             run.snapshot = Some(snapshot(&engine, o.width, orifice, domain_top(n, o.width)));
@@ -220,6 +241,28 @@ pub fn discharge(
     }
     bar.finish();
     Ok(run)
+}
+
+/// Counts the disks that the periodic axis carried from below the floor to the top in the
+/// last step (a jump up of more than 1 d) and, if `at_rest`, stops them there: they then
+/// fall onto the free surface from the top of the domain alone, not with the speed they
+/// gained below the orifice.
+fn reenter(
+    engine: &mut Silo,
+    before: &[f64],
+    after: &[f64],
+    at_rest: bool,
+    count: &mut usize,
+) -> Result<(), Box<dyn std::error::Error>> {
+    for (i, (y0, y1)) in before.iter().zip(after).enumerate() {
+        if y1 - y0 > 1.0 {
+            *count += 1;
+            if at_rest {
+                engine.set_velocity(i, DVec2::ZERO, 0.0)?;
+            }
+        }
+    }
+    Ok(())
 }
 
 fn heights(engine: &Silo) -> Vec<f64> {

@@ -31,6 +31,7 @@
 mod discharge;
 pub mod fit;
 mod janssen;
+pub mod orifice;
 mod rates;
 
 use std::fmt::Write as _;
@@ -98,6 +99,10 @@ pub struct Options {
     /// Skip the Janssen columns.
     #[arg(long)]
     pub no_janssen: bool,
+    /// Stop the disks that re-enter at the top (instead of keeping the velocity they gained
+    /// falling below the orifice).
+    #[arg(long)]
+    pub reenter_at_rest: bool,
 }
 
 impl Default for Options {
@@ -119,6 +124,7 @@ impl Default for Options {
             fit_from: 0.0,
             rates: Vec::new(),
             no_janssen: false,
+            reenter_at_rest: false,
         }
     }
 }
@@ -178,7 +184,7 @@ pub fn run(o: &Options, out: &Path) -> Result<Report, Box<dyn std::error::Error>
             .num("width", o.width, 4)
             .line("disks", n)
             .num("mu", o.mu, 3);
-        discharge_all(o, n, out)?
+        discharge_all(o, n, out, &mut report)?
     } else {
         rates::read_all(&o.rates)?
     };
@@ -197,6 +203,7 @@ fn discharge_all(
     o: &Options,
     n: usize,
     out: &Path,
+    report: &mut Report,
 ) -> Result<Vec<Rate>, Box<dyn std::error::Error>> {
     let middle = o.orifices.len() / 2;
     let mut rates = Vec::with_capacity(o.orifices.len());
@@ -207,9 +214,28 @@ fn discharge_all(
             image.write(&out.join("silo.png"))?;
         }
         rates.push(Rate::of(&run, cpu_seconds() - started));
+        report_throat(&run, report);
     }
     std::fs::write(out.join("rates.csv"), rates::csv(&rates)?)?;
     Ok(rates)
+}
+
+/// The flow at the orifice (`orifice::Throat`) and the re-entries of one discharge.
+fn report_throat(run: &Discharge, report: &mut Report) {
+    let key = format!("{}", run.orifice).replace('.', "_");
+    report.line(&format!("reentries_d{key}"), run.reentries);
+    let Some(t) = orifice::Throat::of(&run.strip, run.orifice, run.window) else {
+        report.line(&format!("orifice_strip_d{key}"), "a block without disks");
+        return;
+    };
+    report
+        .num(&format!("orifice_density_d{key}"), t.density.0, 4)
+        .num(&format!("orifice_density_d{key}_error"), t.density.1, 2)
+        .num(&format!("orifice_packing_d{key}"), t.packing.0, 4)
+        .num(&format!("orifice_packing_d{key}_error"), t.packing.1, 2)
+        .num(&format!("orifice_velocity_d{key}"), t.velocity.0, 4)
+        .num(&format!("orifice_velocity_d{key}_error"), t.velocity.1, 2)
+        .num(&format!("orifice_flux_d{key}"), t.flux, 4);
 }
 
 fn beverloo(
