@@ -7,7 +7,8 @@
 //! cargo run --release --example silo [-- --width 24 --fill 24 --orifices 4,5,6,7.5,9.5
 //!     --friction 0.5 --step 0.01 --tolerance 1e-3 --max-sweeps 1000 --transient 8
 //!     --window 16 --janssen-width 8 --janssen-heights 8,16,32,48,72 --t-settle 20
-//!     --seed 1 --fit-from 0 --rates DIR/rates.csv,... --no-janssen --out DIR]
+//!     --seed 1 --fit-from 0 --rates DIR/rates.csv,... --no-janssen --reenter-at-rest
+//!     --out DIR]
 //! ```
 //!
 //! Writes `silo.png` (the discharge mid-window at the middle orifice width, disks coloured

@@ -10,7 +10,8 @@
 //!   filled from a loose lattice (about `fill` d of settled disks) that falls and compacts
 //!   while it starts to flow. The vertical axis is periodic: a disk that has left through
 //!   the orifice falls 8 d and re-enters at the top of the silo, so the head stays constant
-//!   (the standard way to hold a Beverloo measurement steady). W is the number of disk
+//!   (the standard way to hold a Beverloo measurement steady); it keeps the velocity it
+//!   gained falling, or with `reenter_at_rest` starts from rest there. W is the number of disk
 //!   centres that cross the floor level downwards per unit time over the steady window
 //!   [`transient`, `transient + window`]; its error is the standard error of the mean of
 //!   the rates of 8 blocks of the window, floored at the counting error √N / T. The rates
@@ -19,6 +20,9 @@
 //!   when the smallest or the largest orifice is left out as its systematic part), and, as
 //!   a secondary line, with b = 3/2 fixed first and then refitted at that k. Orifices run
 //!   as separate processes are fitted together with `rates` (their `rates.csv` files).
+//!   At the orifice a strip 1 d high across it (centres within ½ d of the floor level) gives
+//!   the number density n, the packing fraction φ and the mean downward velocity ⟨v⟩ of
+//!   the disks in it over the window ([`orifice::Throat`]; W = n ⟨v⟩ D by continuity).
 //! - **Janssen.** Columns `janssen_width` wide with a closed floor are released from a
 //!   loose lattice at several fill heights onto a floor that recedes at 10⁻³ √(g d), so
 //!   that the grains slide down the walls and the wall friction is fully mobilised
