@@ -10,7 +10,8 @@
 //!   filled from a loose lattice (about `fill` d of settled disks) that falls and compacts
 //!   while it starts to flow. The vertical axis is periodic: a disk that has left through
 //!   the orifice falls 8 d and re-enters at the top of the silo, so the head stays constant
-//!   (the standard way to hold a Beverloo measurement steady). W is the number of disk
+//!   (the standard way to hold a Beverloo measurement steady); it keeps the velocity it
+//!   gained falling, or with `reenter_at_rest` starts from rest there. W is the number of disk
 //!   centres that cross the floor level downwards per unit time over the steady window
 //!   [`transient`, `transient + window`]; its error is the standard error of the mean of
 //!   the rates of 8 blocks of the window, floored at the counting error √N / T. The rates
@@ -19,6 +20,9 @@
 //!   when the smallest or the largest orifice is left out as its systematic part), and, as
 //!   a secondary line, with b = 3/2 fixed first and then refitted at that k. Orifices run
 //!   as separate processes are fitted together with `rates` (their `rates.csv` files).
+//!   At the orifice a strip 1 d high across it (centres within ½ d of the floor level) gives
+//!   the number density n, the packing fraction φ and the mean downward velocity ⟨v⟩ of
+//!   the disks in it over the window ([`orifice::Throat`]; W = n ⟨v⟩ D by continuity).
 //! - **Janssen.** Columns `janssen_width` wide with a closed floor are released from a
 //!   loose lattice at several fill heights onto a floor that recedes at 10⁻³ √(g d), so
 //!   that the grains slide down the walls and the wall friction is fully mobilised
@@ -31,6 +35,7 @@
 mod discharge;
 pub mod fit;
 mod janssen;
+pub mod orifice;
 mod rates;
 
 use std::fmt::Write as _;
@@ -98,6 +103,10 @@ pub struct Options {
     /// Skip the Janssen columns.
     #[arg(long)]
     pub no_janssen: bool,
+    /// Stop the disks that re-enter at the top (instead of keeping the velocity they gained
+    /// falling below the orifice).
+    #[arg(long)]
+    pub reenter_at_rest: bool,
 }
 
 impl Default for Options {
@@ -119,6 +128,7 @@ impl Default for Options {
             fit_from: 0.0,
             rates: Vec::new(),
             no_janssen: false,
+            reenter_at_rest: false,
         }
     }
 }
@@ -178,7 +188,7 @@ pub fn run(o: &Options, out: &Path) -> Result<Report, Box<dyn std::error::Error>
             .num("width", o.width, 4)
             .line("disks", n)
             .num("mu", o.mu, 3);
-        discharge_all(o, n, out)?
+        discharge_all(o, n, out, &mut report)?
     } else {
         rates::read_all(&o.rates)?
     };
@@ -197,6 +207,7 @@ fn discharge_all(
     o: &Options,
     n: usize,
     out: &Path,
+    report: &mut Report,
 ) -> Result<Vec<Rate>, Box<dyn std::error::Error>> {
     let middle = o.orifices.len() / 2;
     let mut rates = Vec::with_capacity(o.orifices.len());
@@ -207,9 +218,28 @@ fn discharge_all(
             image.write(&out.join("silo.png"))?;
         }
         rates.push(Rate::of(&run, cpu_seconds() - started));
+        report_throat(&run, report);
     }
     std::fs::write(out.join("rates.csv"), rates::csv(&rates)?)?;
     Ok(rates)
+}
+
+/// The flow at the orifice (`orifice::Throat`) and the re-entries of one discharge.
+fn report_throat(run: &Discharge, report: &mut Report) {
+    let key = format!("{}", run.orifice).replace('.', "_");
+    report.line(&format!("reentries_d{key}"), run.reentries);
+    let Some(t) = orifice::Throat::of(&run.strip, run.orifice, run.window) else {
+        report.line(&format!("orifice_strip_d{key}"), "a block without disks");
+        return;
+    };
+    report
+        .num(&format!("orifice_density_d{key}"), t.density.0, 4)
+        .num(&format!("orifice_density_d{key}_error"), t.density.1, 2)
+        .num(&format!("orifice_packing_d{key}"), t.packing.0, 4)
+        .num(&format!("orifice_packing_d{key}_error"), t.packing.1, 2)
+        .num(&format!("orifice_velocity_d{key}"), t.velocity.0, 4)
+        .num(&format!("orifice_velocity_d{key}_error"), t.velocity.1, 2)
+        .num(&format!("orifice_flux_d{key}"), t.flux, 4);
 }
 
 fn beverloo(
