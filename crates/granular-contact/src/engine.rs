@@ -238,14 +238,8 @@ impl<V: ParryVector, S: Spin, L: ContactLaw<S>> ContactDynamics<V, S, L> {
             }
             .into());
         }
-        check_finite::<V, S>(&[V::ZERO], &[velocity], &[omega]).map_err(|e| match e {
-            ContactError::NotFinite { what, value, .. } => ContactError::NotFinite {
-                index: particle,
-                what,
-                value,
-            },
-            other => other,
-        })?;
+        let position = self.scene.particles().positions()[particle];
+        check_particle::<V, S>(particle, position, velocity, omega)?;
         let (v, w) = self.scene.particles_mut().velocities_and_omegas_mut();
         v[particle] = velocity;
         w[particle] = omega;
@@ -657,23 +651,33 @@ fn check_finite<V: Vector, S: Spin>(
     velocities: &[V],
     omegas: &[S::Omega<V>],
 ) -> Result<(), ContactError> {
-    let bad =
-        |index: usize, what: &'static str, value: &dyn core::fmt::Debug| ContactError::NotFinite {
-            index,
-            what,
-            value: format!("{value:?}"),
-        };
-    for (i, (x, v)) in positions.iter().zip(velocities).enumerate() {
-        if !x.is_finite() {
-            return Err(bad(i, "position", x));
-        }
-        if !v.is_finite() {
-            return Err(bad(i, "velocity", v));
-        }
-        let w = S::omega::<V>(omegas[i]);
-        if S::ROTATES && !w.is_finite() {
-            return Err(bad(i, "angular velocity", &w));
-        }
+    for (i, (&x, &v)) in positions.iter().zip(velocities).enumerate() {
+        check_particle::<V, S>(i, x, v, omegas[i])?;
+    }
+    Ok(())
+}
+
+/// Particle `index`'s state, refused with the first quantity that is not finite.
+fn check_particle<V: Vector, S: Spin>(
+    index: usize,
+    x: V,
+    v: V,
+    omega: S::Omega<V>,
+) -> Result<(), ContactError> {
+    let bad = |what: &'static str, value: &dyn core::fmt::Debug| ContactError::NotFinite {
+        index,
+        what,
+        value: format!("{value:?}"),
+    };
+    if !x.is_finite() {
+        return Err(bad("position", &x));
+    }
+    if !v.is_finite() {
+        return Err(bad("velocity", &v));
+    }
+    let w = S::omega::<V>(omega);
+    if S::ROTATES && !w.is_finite() {
+        return Err(bad("angular velocity", &w));
     }
     Ok(())
 }
